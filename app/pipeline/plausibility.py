@@ -1,0 +1,49 @@
+"""Is a skeleton a person? Kinect sometimes reports noise skeletons (furniture, reflections).
+
+The checks are on the skeleton's own proportions, so they hold for a sitting person as well as a
+standing one: enough tracked joints, a torso of human length, upper arms and forearms of human
+length. Each check only looks at joints that are present.
+"""
+
+from __future__ import annotations
+
+import math
+
+from app.config import BodyConfig
+from app.pipeline.skeleton import TRACKED, Joint
+
+_ARM_BONES: tuple[tuple[str, Joint, Joint], ...] = (
+    ("left upper arm", Joint.ShoulderLeft, Joint.ElbowLeft),
+    ("left forearm", Joint.ElbowLeft, Joint.WristLeft),
+    ("right upper arm", Joint.ShoulderRight, Joint.ElbowRight),
+    ("right forearm", Joint.ElbowRight, Joint.WristRight),
+)
+
+
+def implausibility(rows: list[list[float]], tracked_count: int, config: BodyConfig) -> str | None:
+    """Why this skeleton is not a plausible person, or ``None`` if it is.
+
+    ``rows`` are the 25 joints as Python lists (NaN where absent) and ``tracked_count`` the number
+    of joints in state :data:`~app.pipeline.skeleton.TRACKED`.
+    """
+    if tracked_count < config.min_tracked_joints:
+        return f"only {tracked_count} tracked joints (need {config.min_tracked_joints})"
+    torso = _distance(rows[Joint.Head], rows[Joint.SpineBase])
+    if torso is not None and not config.min_torso_m <= torso <= config.max_torso_m:
+        return (
+            f"head-to-spine-base {torso:.2f} m outside {config.min_torso_m}..{config.max_torso_m}"
+        )
+    for name, a, b in _ARM_BONES:
+        length = _distance(rows[a], rows[b])
+        if length is not None and not config.min_arm_bone_m <= length <= config.max_arm_bone_m:
+            return f"{name} {length:.2f} m outside {config.min_arm_bone_m}..{config.max_arm_bone_m}"
+    return None
+
+
+def count_tracked(tracking: list[int]) -> int:
+    return sum(1 for state in tracking if state == TRACKED)
+
+
+def _distance(a: list[float], b: list[float]) -> float | None:
+    d = math.dist(a, b)
+    return None if math.isnan(d) else d

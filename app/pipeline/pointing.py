@@ -1,0 +1,338 @@
+"""One body's pointing-gesture state machine: idle → holding → pointing → idle.
+
+The paper's criterion (section 3.1) is a hand within ``tolerance_m`` of its shoulder's height,
+held for ``hold_s``. Everyday actions meet it too (hands pass shoulder height while reading,
+clapping, carrying), so the robust preset adds what makes a pose a *pointing* pose: the arm is
+stretched out away from the body, it points steadily during the hold, its joints are really
+tracked, the skeleton is a plausible person, and the two arms are not stretched out in parallel
+(pushing, pulling). Each check is a config switch, so the ``paper`` preset is this same machine
+with the checks off.
+
+Joints arrive as Python lists (one ``[x, y, z]`` per joint) because per-joint arithmetic on
+3-vectors is several times faster in plain floats than in numpy.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+from app.config import PointbotConfig
+from app.pipeline.geometry import (
+    angle_between_deg,
+    compass_label,
+    heading_deg,
+    heading_difference_deg,
+    speed_from_height,
+    top_view_direction,
+)
+from app.pipeline.skeleton import NOT_TRACKED, TRACKED, Joint
+
+Side = Literal["left", "right"]
+SIDES: tuple[Side, Side] = ("left", "right")
+OTHER_SIDE: dict[Side, Side] = {"left": "right", "right": "left"}
+Phase = Literal["idle", "holding", "pointing"]
+
+#: Timestamps are floats; a hold of exactly ``hold_s`` must count even after rounding.
+_TIME_EPSILON_S = 1e-6
+#: A live gesture ends as "arm_bent" only when the extension falls this far below the minimum.
+_EXTENSION_HYSTERESIS = 0.1
+
+_ARM: dict[Side, tuple[int, int, int, int]] = {
+    "left": (Joint.ShoulderLeft, Joint.ElbowLeft, Joint.WristLeft, Joint.HandLeft),
+    "right": (Joint.ShoulderRight, Joint.ElbowRight, Joint.WristRight, Joint.HandRight),
+}
+_HEAD = int(Joint.Head)
+
+
+@dataclass(slots=True)
+class ArmReading:
+    """One arm's measurements in one frame."""
+
+    side: Side
+    present: bool
+    """Shoulder, elbow, wrist and hand (and the ray's start) are all delivered (state > 0)."""
+    tracked: bool
+    """All of them are in state TRACKED, not merely inferred."""
+    shoulder_y: float = math.nan
+    dy: float = math.nan
+    """Hand height minus shoulder height (m)."""
+    reach: float = 0.0
+    """Top-view shoulder→hand distance (m)."""
+    extension: float = 0.0
+    """Straight shoulder→hand distance over the arm's length along its bones (1: straight)."""
+    arm_direction: tuple[float, float] | None = None
+    """Top-view unit shoulder→hand vector (used for the symmetry check)."""
+    direction: tuple[float, float] | None = None
+    """Top-view unit vector of the configured ray (equation 1)."""
+
+
+def read_arm(
+    rows: list[list[float]], tracking: list[int], side: Side, ray_method: str
+) -> ArmReading:
+    """Measures one arm; a joint in state NOT_TRACKED counts as missing."""
+    shoulder_i, elbow_i, wrist_i, hand_i = _ARM[side]
+    ray_start_i = {"shoulder-hand": shoulder_i, "head-hand": _HEAD, "elbow-hand": elbow_i}[
+        ray_method
+    ]
+    needed = (shoulder_i, elbow_i, wrist_i, hand_i, ray_start_i)
+    states = [tracking[i] for i in needed]
+    if NOT_TRACKED in states:
+        return ArmReading(side, present=False, tracked=False)
+    shoulder, elbow, wrist, hand = rows[shoulder_i], rows[elbow_i], rows[wrist_i], rows[hand_i]
+    if math.isnan(shoulder[0] + elbow[0] + wrist[0] + hand[0] + rows[ray_start_i][0]):
+        return ArmReading(side, present=False, tracked=False)
+    bone_length = math.dist(shoulder, elbow) + math.dist(elbow, wrist) + math.dist(wrist, hand)
+    straight = math.dist(shoulder, hand)
+    return ArmReading(
+        side=side,
+        present=True,
+        tracked=all(state == TRACKED for state in states),
+        shoulder_y=shoulder[1],
+        dy=hand[1] - shoulder[1],
+        reach=math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2]),
+        extension=straight / bone_length if bone_length > 0.0 else 0.0,
+        arm_direction=top_view_direction(shoulder, hand),
+        direction=top_view_direction(rows[ray_start_i], hand),
+    )
+
+
+@dataclass(slots=True)
+class Gesture:
+    """A recognised, live pointing gesture."""
+
+    arm: Side
+    started_t: float
+    detection_s: float
+    direction: tuple[float, float]
+    heading_deg: float
+    speed: float
+    emitted_heading_deg: float = 0.0
+    emitted_speed: float = 0.0
+
+    @property
+    def compass(self) -> str:
+        return compass_label(self.heading_deg)
+
+
+@dataclass(slots=True)
+class Transition:
+    """What a frame did to the gesture: it started, moved meaningfully, or ended."""
+
+    kind: Literal["started", "updated", "ended"]
+    gesture: Gesture
+    reason: str = ""
+
+
+@dataclass(slots=True)
+class _ArmHold:
+    band_since: float | None = None
+    hold_since: float | None = None
+    sum_x: float = 0.0
+    sum_z: float = 0.0
+
+    def clear(self) -> None:
+        self.band_since = self.hold_since = None
+
+    def start(self, t: float, direction: tuple[float, float]) -> None:
+        self.hold_since = t
+        self.sum_x, self.sum_z = direction
+
+
+@dataclass(slots=True)
+class PointingDetector:
+    """Per-body detector; ``update`` is called once per frame with that body's joints."""
+
+    phase: Phase = "idle"
+    gesture: Gesture | None = None
+    holds: dict[Side, _ArmHold] = field(default_factory=lambda: {s: _ArmHold() for s in SIDES})
+    readings: dict[Side, ArmReading] = field(default_factory=dict)
+    _missing_since: float | None = None
+    _implausible_since: float | None = None
+
+    def hold_progress(self, t: float, hold_s: float) -> float:
+        """How far (0..1) the most advanced hold is; 1 while pointing."""
+        if self.phase == "pointing":
+            return 1.0
+        started = [h.hold_since for h in self.holds.values() if h.hold_since is not None]
+        if not started or hold_s <= 0.0:
+            return 0.0
+        return min(1.0, (t - min(started)) / hold_s)
+
+    def update(
+        self,
+        t: float,
+        rows: list[list[float]],
+        tracking: list[int],
+        implausible: str | None,
+        config: PointbotConfig,
+    ) -> Transition | None:
+        ray = config.detection.ray_method
+        self.readings = {side: read_arm(rows, tracking, side, ray) for side in SIDES}
+        if self.gesture is not None:
+            speed = self._speed_for(self.gesture.arm, rows, tracking, config, self.gesture.speed)
+            return self._continue(t, speed, implausible, config)
+        arm = self._hold(t, implausible, config)
+        if arm is None:
+            return None
+        return self._start(t, arm, self._speed_for(arm.side, rows, tracking, config, None), config)
+
+    def end(self, reason: str) -> Transition | None:
+        """Ends a live gesture from outside (the body was lost)."""
+        if self.gesture is None:
+            return None
+        gesture, self.gesture, self.phase = self.gesture, None, "idle"
+        for hold in self.holds.values():
+            hold.clear()
+        return Transition("ended", gesture, reason)
+
+    @staticmethod
+    def _speed_for(
+        arm: Side,
+        rows: list[list[float]],
+        tracking: list[int],
+        config: PointbotConfig,
+        fallback: float | None,
+    ) -> float:
+        """Equation 2 from the non-pointing hand's height over the head.
+
+        When that hand or the head is not seen, the gesture keeps its last speed; a gesture that
+        starts without it gets the speed of a hand at head height (the middle of the range).
+        """
+        other_hand = _ARM[OTHER_SIDE[arm]][3]
+        h = rows[other_hand][1] - rows[_HEAD][1]
+        if tracking[other_hand] == NOT_TRACKED or tracking[_HEAD] == NOT_TRACKED or math.isnan(h):
+            return fallback if fallback is not None else speed_from_height(0.0, config.speed)
+        return speed_from_height(h, config.speed)
+
+    def _hold(self, t: float, implausible: str | None, config: PointbotConfig) -> ArmReading | None:
+        """Advances both arms' holds; returns the arm that completed (further-reaching if both)."""
+        det = config.detection
+        symmetric = det.reject_symmetric and self._symmetric(config)
+        completed: list[ArmReading] = []
+        for side in SIDES:
+            reading, hold = self.readings[side], self.holds[side]
+            in_band = reading.present and abs(reading.dy) <= det.tolerance_m
+            if not in_band:
+                hold.clear()
+                continue
+            if hold.band_since is None:
+                hold.band_since = t
+            if not self._pose_ok(reading, implausible, symmetric, config):
+                hold.hold_since = None
+                continue
+            direction = reading.direction
+            assert direction is not None
+            if hold.hold_since is None:
+                hold.start(t, direction)
+            else:
+                hold.sum_x += direction[0]
+                hold.sum_z += direction[1]
+                if det.check_spread and self._spread_deg(hold, direction) > det.max_spread_deg:
+                    hold.start(t, direction)
+            if t - hold.hold_since >= det.hold_s - _TIME_EPSILON_S:
+                completed.append(reading)
+        if not completed:
+            holding = any(h.hold_since is not None for h in self.holds.values())
+            self.phase = "holding" if holding else "idle"
+            return None
+        return max(completed, key=lambda r: r.reach)
+
+    def _start(
+        self, t: float, reading: ArmReading, speed: float, config: PointbotConfig
+    ) -> Transition:
+        direction = reading.direction
+        assert direction is not None
+        hold = self.holds[reading.side]
+        assert hold.band_since is not None
+        heading = heading_deg(direction, config.sensor.yaw_deg)
+        gesture = Gesture(
+            arm=reading.side,
+            started_t=t,
+            detection_s=t - hold.band_since,
+            direction=direction,
+            heading_deg=heading,
+            speed=speed,
+            emitted_heading_deg=heading,
+            emitted_speed=speed,
+        )
+        self.gesture, self.phase = gesture, "pointing"
+        self._missing_since = self._implausible_since = None
+        return Transition("started", gesture)
+
+    def _continue(
+        self, t: float, speed: float, implausible: str | None, config: PointbotConfig
+    ) -> Transition | None:
+        gesture = self.gesture
+        assert gesture is not None
+        det = config.detection
+        reading = self.readings[gesture.arm]
+        if not reading.present or reading.direction is None:
+            if self._missing_since is None:
+                self._missing_since = t
+            if t - self._missing_since > det.tracking_grace_s + _TIME_EPSILON_S:
+                return self.end("tracking_lost")
+            return None
+        self._missing_since = None
+        if implausible is not None and config.body.check_plausibility:
+            if self._implausible_since is None:
+                self._implausible_since = t
+            if t - self._implausible_since > det.tracking_grace_s + _TIME_EPSILON_S:
+                return self.end("implausible_body")
+        else:
+            self._implausible_since = None
+        if abs(reading.dy) > det.tolerance_m + det.release_hysteresis_m:
+            return self.end("hand_lowered")
+        if det.require_extension and reading.extension < det.min_extension - _EXTENSION_HYSTERESIS:
+            return self.end("arm_bent")
+        gesture.direction = reading.direction
+        gesture.heading_deg = heading_deg(reading.direction, config.sensor.yaw_deg)
+        gesture.speed = speed
+        moved = heading_difference_deg(gesture.heading_deg, gesture.emitted_heading_deg)
+        if (
+            moved >= det.update_heading_deg
+            or abs(speed - gesture.emitted_speed) >= det.update_speed
+        ):
+            gesture.emitted_heading_deg, gesture.emitted_speed = gesture.heading_deg, speed
+            return Transition("updated", gesture)
+        return None
+
+    def _pose_ok(
+        self, reading: ArmReading, implausible: str | None, symmetric: bool, config: PointbotConfig
+    ) -> bool:
+        det = config.detection
+        if reading.direction is None:
+            return False
+        if det.require_tracked_arm and not reading.tracked:
+            return False
+        if det.require_extension and (
+            reading.extension < det.min_extension or reading.reach < det.min_reach_m
+        ):
+            return False
+        if config.body.check_plausibility and implausible is not None:
+            return False
+        return not symmetric
+
+    def _symmetric(self, config: PointbotConfig) -> bool:
+        """Both arms stretched out at shoulder height in parallel: pushing or pulling."""
+        det = config.detection
+        left, right = self.readings["left"], self.readings["right"]
+        for r in (left, right):
+            if (
+                not r.present
+                or r.arm_direction is None
+                or abs(r.dy) > det.tolerance_m + det.release_hysteresis_m
+                or r.extension < det.min_extension
+                or r.reach < det.min_reach_m
+            ):
+                return False
+        assert left.arm_direction is not None and right.arm_direction is not None
+        return angle_between_deg(left.arm_direction, right.arm_direction) < det.symmetric_angle_deg
+
+    @staticmethod
+    def _spread_deg(hold: _ArmHold, direction: tuple[float, float]) -> float:
+        norm = math.hypot(hold.sum_x, hold.sum_z)
+        if norm == 0.0:
+            return 180.0
+        return angle_between_deg((hold.sum_x / norm, hold.sum_z / norm), direction)

@@ -1,0 +1,277 @@
+"""The recognizer: skeleton frames in, per-body state and gesture events out.
+
+It owns one track per body id (a One Euro filter, a plausibility verdict and a
+:class:`~app.pipeline.pointing.PointingDetector`) and the choice of the operator: the first
+plausible body that completes a pointing gesture steers, and keeps steering until it has been out
+of view for ``operator.lost_timeout_s``. Other bodies are tracked and shown but their gestures
+emit nothing, so a passer-by cannot take the robot over.
+
+Events are JSON-ready dicts::
+
+    {"type": "pointing_started", "t": 3.2, "body_id": "1", "arm": "right",
+     "direction": [0.0, -1.0], "heading_deg": 0.0, "compass": "N", "speed": 2.5,
+     "detection_s": 1.0}
+
+with ``type`` one of :data:`EVENT_TYPES`; ``pointing_ended`` adds ``reason`` and ``duration_s``,
+``operator_changed`` has ``previous``, ``tracking_lost`` has ``reason``.
+
+The recognizer is pure: no clock, no I/O; time is the frames' ``t``. Replaying the same frames
+gives the same events.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app.config import PointbotConfig
+from app.pipeline.one_euro import OneEuroFilter
+from app.pipeline.plausibility import count_tracked, implausibility
+from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
+from app.pipeline.skeleton import Body, Frame
+
+Event = dict[str, Any]
+EVENT_TYPES: tuple[str, ...] = (
+    "pointing_started",
+    "pointing_updated",
+    "pointing_ended",
+    "operator_changed",
+    "tracking_lost",
+)
+
+
+@dataclass(slots=True)
+class BodyTrack:
+    """What the recognizer remembers of one body id between frames."""
+
+    id: str
+    first_seen_t: float
+    last_seen_t: float
+    detector: PointingDetector = field(default_factory=PointingDetector)
+    filter: OneEuroFilter | None = None
+    joints: np.ndarray | None = None
+    """The joints the detector saw last (filtered when the filter is on)."""
+    tracking: np.ndarray | None = None
+    rejected: str | None = None
+    """Why the skeleton is not a plausible person (``None``: it is)."""
+    lost_reported: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class BodyView:
+    """A read-only snapshot of one body for views (the viser scene, ``GET /api/state``)."""
+
+    id: str
+    joints: np.ndarray
+    tracking: np.ndarray
+    rejected: str | None
+    is_operator: bool
+    phase: str
+    hold_progress: float
+    shoulder_y: dict[str, float]
+    gesture: Event | None
+    stale: bool
+    """True when this body was not in the latest frame (kept during the lost timeout)."""
+
+
+@dataclass(frozen=True, slots=True)
+class RecognizerState:
+    t: float | None
+    operator_id: str | None
+    bodies: tuple[BodyView, ...]
+    gesture: Event | None
+    """The operator's live gesture, in event form, or ``None``."""
+
+
+class Recognizer:
+    """Feeds frames through the per-body detectors and arbitrates who the operator is."""
+
+    def __init__(self, config: PointbotConfig | None = None) -> None:
+        self._config = config or PointbotConfig()
+        self._tracks: dict[str, BodyTrack] = {}
+        self._operator: str | None = None
+        self._t: float | None = None
+
+    @property
+    def config(self) -> PointbotConfig:
+        return self._config
+
+    @config.setter
+    def config(self, config: PointbotConfig) -> None:
+        """Applies a new config from the next frame on (live tuning keeps tracks and gestures)."""
+        self._config = config
+        for track in self._tracks.values():
+            if track.filter is not None:
+                self._tune(track.filter)
+
+    @property
+    def operator_id(self) -> str | None:
+        return self._operator
+
+    def reset(self) -> None:
+        self._tracks.clear()
+        self._operator = None
+        self._t = None
+
+    def process(self, frame: Frame) -> list[Event]:
+        """Advances every body by one frame; returns the events it caused, in order."""
+        t = frame.t
+        self._t = t
+        transitions: dict[str, Transition] = {}
+        for body in frame.bodies:
+            track = self._tracks.get(body.id)
+            if track is None:
+                track = self._tracks[body.id] = BodyTrack(body.id, t, t)
+            transition = self._advance(track, body, t)
+            if transition is not None:
+                transitions[body.id] = transition
+
+        events: list[Event] = []
+        seen = {body.id for body in frame.bodies}
+        self._expire(t, seen, events)
+        if self._operator is not None:
+            transition = transitions.get(self._operator)
+            if transition is not None:
+                events.append(_pointing_event(transition, self._operator, t))
+        else:
+            self._elect(t, frame, events)
+        return events
+
+    def state(self) -> RecognizerState:
+        """A snapshot for views; computed on demand, so it costs nothing when nobody looks."""
+        config = self._config
+        views = []
+        for track in self._tracks.values():
+            if track.joints is None or track.tracking is None:
+                continue
+            detector = track.detector
+            views.append(
+                BodyView(
+                    id=track.id,
+                    joints=track.joints,
+                    tracking=track.tracking,
+                    rejected=track.rejected,
+                    is_operator=track.id == self._operator,
+                    phase=detector.phase,
+                    hold_progress=detector.hold_progress(
+                        track.last_seen_t, config.detection.hold_s
+                    ),
+                    shoulder_y={s: r.shoulder_y for s, r in detector.readings.items()},
+                    gesture=(
+                        _gesture_fields(detector.gesture) if detector.gesture is not None else None
+                    ),
+                    stale=track.last_seen_t != self._t,
+                )
+            )
+        operator = self._tracks.get(self._operator) if self._operator else None
+        gesture = operator.detector.gesture if operator is not None else None
+        return RecognizerState(
+            t=self._t,
+            operator_id=self._operator,
+            bodies=tuple(views),
+            gesture=(
+                {"body_id": self._operator, **_gesture_fields(gesture)}
+                if gesture is not None
+                else None
+            ),
+        )
+
+    def _advance(self, track: BodyTrack, body: Body, t: float) -> Transition | None:
+        config = self._config
+        joints = body.joints
+        if config.filter.enabled:
+            if track.filter is None:
+                track.filter = OneEuroFilter()
+                self._tune(track.filter)
+            joints = track.filter(t, joints)
+        elif track.filter is not None:
+            track.filter = None
+        track.last_seen_t = t
+        track.lost_reported = False
+        track.joints, track.tracking = joints, body.tracking
+        rows = joints.tolist()
+        tracking = body.tracking.tolist()
+        track.rejected = (
+            implausibility(rows, count_tracked(tracking), config.body)
+            if config.body.check_plausibility
+            else None
+        )
+        return track.detector.update(t, rows, tracking, track.rejected, config)
+
+    def _tune(self, one_euro: OneEuroFilter) -> None:
+        f = self._config.filter
+        one_euro.min_cutoff_hz, one_euro.beta, one_euro.d_cutoff_hz = (
+            f.min_cutoff_hz,
+            f.beta,
+            f.d_cutoff_hz,
+        )
+
+    def _expire(self, t: float, seen: set[str], events: list[Event]) -> None:
+        """Ends gestures of bodies gone from view and drops bodies gone for the lost timeout."""
+        grace = self._config.detection.tracking_grace_s
+        timeout = self._config.operator.lost_timeout_s
+        for track in list(self._tracks.values()):
+            if track.id in seen:
+                continue
+            unseen = t - track.last_seen_t
+            is_operator = track.id == self._operator
+            if unseen > grace and not track.lost_reported:
+                track.lost_reported = True
+                ended = track.detector.end("body_lost")
+                if is_operator:
+                    if ended is not None:
+                        events.append(_pointing_event(ended, track.id, t))
+                    events.append(
+                        {
+                            "type": "tracking_lost",
+                            "t": t,
+                            "body_id": track.id,
+                            "reason": "body_lost",
+                        }
+                    )
+            if unseen > max(timeout, grace):
+                del self._tracks[track.id]
+                if is_operator:
+                    self._operator = None
+                    events.append(
+                        {"type": "operator_changed", "t": t, "body_id": None, "previous": track.id}
+                    )
+
+    def _elect(self, t: float, frame: Frame, events: list[Event]) -> None:
+        """Without an operator, the first body in the frame with a live valid gesture takes over."""
+        for body in frame.bodies:
+            track = self._tracks[body.id]
+            gesture = track.detector.gesture
+            if gesture is None or track.rejected is not None:
+                continue
+            previous, self._operator = self._operator, body.id
+            events.append(
+                {"type": "operator_changed", "t": t, "body_id": body.id, "previous": previous}
+            )
+            events.append(_pointing_event(Transition("started", gesture), body.id, t))
+            return
+
+
+def _gesture_fields(gesture: Gesture) -> Event:
+    return {
+        "arm": gesture.arm,
+        "direction": [gesture.direction[0], gesture.direction[1]],
+        "heading_deg": gesture.heading_deg,
+        "compass": gesture.compass,
+        "speed": gesture.speed,
+        "detection_s": gesture.detection_s,
+    }
+
+
+def _pointing_event(transition: Transition, body_id: str, t: float) -> Event:
+    event: Event = {"type": f"pointing_{transition.kind}", "t": t, "body_id": body_id}
+    event.update(_gesture_fields(transition.gesture))
+    if transition.kind == "ended":
+        event["reason"] = transition.reason
+        event["duration_s"] = t - transition.gesture.started_t
+    return event
+
+
+__all__ = ["EVENT_TYPES", "BodyView", "Event", "Recognizer", "RecognizerState", "Side"]
