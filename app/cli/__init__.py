@@ -14,6 +14,13 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
+
+
+@app.callback()
+def _root() -> None:
+    """Steer a robot by pointing: recognise 3D pointing gestures from body skeletons."""
+
+
 for module in (detect, device, sim, serve, evaluate, bench):
     module.register(app)
 
