@@ -1,0 +1,169 @@
+"""A model of a Kinect v2's imperfections, applied to clean synthetic frames.
+
+What it adds, all drawn from one seeded numpy Generator so a scenario renders identically every
+time:
+
+- **jitter**: white Gaussian noise per joint and axis, with a standard deviation per joint group.
+  The defaults are what :func:`app.device.jitter.measure_jitter` finds on the five NTU RGB+D
+  samples (docs/device.md), so the synthetic data is as noisy as real Kinect v2 data *by the same
+  estimator*;
+- **bias**: a constant per-body, per-joint offset (the skeleton fit's systematic error, which a
+  filter cannot remove); not measurable without ground truth, so an assumption (1 cm);
+- **inferred joints**: per joint a two-state Markov chain (tracked ↔ inferred) with the group's
+  stationary fraction and mean episode length; inferred joints get an extra error;
+- **untracked joints** (NaN, state 0), **dropped frames** and **timestamp jitter**.
+
+:meth:`SensorModel.apply` is stateful (bias per body, Markov state per joint); use one model per
+stream and reset it (or make a new one) to reproduce a stream.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from app.device.jitter import GROUP_OF_JOINT, JOINT_GROUPS
+from app.pipeline.skeleton import INFERRED, NOT_TRACKED, NUM_JOINTS, TRACKED, Body, Frame
+
+#: Per-axis jitter σ (m) per joint group, measured on the NTU samples (pooled, 447 frames).
+MEASURED_JITTER_M: dict[str, float] = {
+    "torso": 0.00034,
+    "head": 0.00035,
+    "elbows": 0.00069,
+    "hands": 0.0034,
+    "fingers": 0.0079,
+    "legs": 0.00069,
+}
+#: Fraction of frames each group is reported inferred in the NTU samples. Those actions keep the
+#: hands in front of the body (occluded), so this is a pessimistic rate.
+MEASURED_INFERRED_FRACTION: dict[str, float] = {
+    "torso": 0.04,
+    "head": 0.0,
+    "elbows": 0.20,
+    "hands": 0.30,
+    "fingers": 0.08,
+    "legs": 0.08,
+}
+MEASURED_INFERRED_RUN_FRAMES = 7.4
+
+
+def _default_jitter() -> dict[str, float]:
+    return dict(MEASURED_JITTER_M)
+
+
+def _clear_view_inferred() -> dict[str, float]:
+    # An operator pointing in the open occludes far less than NTU's actions do.
+    return {g: f / 10.0 for g, f in MEASURED_INFERRED_FRACTION.items()}
+
+
+@dataclass(frozen=True, slots=True)
+class SensorNoise:
+    """How imperfect the simulated sensor is. ``SensorNoise()`` is a Kinect v2 in clear view."""
+
+    jitter_m: dict[str, float] = field(default_factory=_default_jitter)
+    bias_m: float = 0.01
+    inferred_fraction: dict[str, float] = field(default_factory=_clear_view_inferred)
+    inferred_run_frames: float = MEASURED_INFERRED_RUN_FRAMES
+    #: Extra per-axis error (σ, m) of an inferred joint: the sensor is guessing.
+    inferred_error_m: float = 0.015
+    #: Probability per joint and frame that a joint is not delivered at all.
+    untracked_prob: float = 0.0
+    drop_prob: float = 0.005
+    timestamp_jitter_s: float = 0.001
+
+    @classmethod
+    def none(cls) -> SensorNoise:
+        """A perfect sensor: frames pass unchanged (useful to switch noise off live)."""
+        return cls(
+            jitter_m={g: 0.0 for g in JOINT_GROUPS},
+            bias_m=0.0,
+            inferred_fraction={g: 0.0 for g in JOINT_GROUPS},
+            inferred_error_m=0.0,
+            untracked_prob=0.0,
+            drop_prob=0.0,
+            timestamp_jitter_s=0.0,
+        )
+
+    @classmethod
+    def ntu(cls) -> SensorNoise:
+        """Jitter and inferred rates as measured on the NTU samples (occlusion-heavy actions)."""
+        return cls(inferred_fraction=dict(MEASURED_INFERRED_FRACTION))
+
+    def scaled(self, factor: float) -> SensorNoise:
+        """Jitter, bias and inferred error multiplied by ``factor`` (for sweeps)."""
+        return replace(
+            self,
+            jitter_m={g: s * factor for g, s in self.jitter_m.items()},
+            bias_m=self.bias_m * factor,
+            inferred_error_m=self.inferred_error_m * factor,
+        )
+
+    def per_joint(self, values: dict[str, float]) -> np.ndarray:
+        return np.array([values.get(GROUP_OF_JOINT[j], 0.0) for j in range(NUM_JOINTS)])
+
+
+class SensorModel:
+    """Applies :class:`SensorNoise` to a stream of clean frames, reproducibly from ``seed``."""
+
+    def __init__(self, noise: SensorNoise | None = None, seed: int = 0) -> None:
+        self.noise = noise or SensorNoise()
+        self.seed = seed
+        self.reset()
+
+    def reset(self) -> None:
+        """Starts the stream over: same seed, same noise."""
+        self._rng = np.random.default_rng(self.seed)
+        self._bias: dict[str, np.ndarray] = {}
+        self._inferred: dict[str, np.ndarray] = {}
+        self._last_t = -np.inf
+        self._sigma = self.noise.per_joint(self.noise.jitter_m)
+        fraction = np.clip(self.noise.per_joint(self.noise.inferred_fraction), 0.0, 0.95)
+        run = max(self.noise.inferred_run_frames, 1.0)
+        self._p_leave = np.full(NUM_JOINTS, 1.0 / run)
+        # Stationary fraction f of a two-state chain: p_enter = f * p_leave / (1 - f).
+        self._p_enter = fraction * self._p_leave / (1.0 - fraction)
+
+    def apply(self, frame: Frame) -> Frame | None:
+        """The frame as the sensor would deliver it, or None when the frame is dropped."""
+        rng = self._rng
+        noise = self.noise
+        dropped = noise.drop_prob > 0 and rng.random() < noise.drop_prob
+        bodies = tuple(self._body(body) for body in frame.bodies)
+        t = frame.t
+        if noise.timestamp_jitter_s > 0:
+            t += float(np.clip(rng.normal(0.0, noise.timestamp_jitter_s), -0.01, 0.01))
+        if dropped:
+            return None
+        t = max(t, self._last_t + 1e-6)
+        self._last_t = t
+        return Frame(t, bodies)
+
+    def apply_all(self, frames: Iterable[Frame]) -> Iterator[Frame]:
+        for frame in frames:
+            out = self.apply(frame)
+            if out is not None:
+                yield out
+
+    def _body(self, body: Body) -> Body:
+        rng = self._rng
+        noise = self.noise
+        if body.id not in self._bias:
+            self._bias[body.id] = rng.normal(0.0, noise.bias_m, (NUM_JOINTS, 3))
+            self._inferred[body.id] = np.zeros(NUM_JOINTS, bool)
+        inferred = self._inferred[body.id]
+        u = rng.random(NUM_JOINTS)
+        inferred[:] = np.where(inferred, u >= self._p_leave, u < self._p_enter)
+        joints = body.joints + self._bias[body.id]
+        joints = joints + rng.normal(0.0, 1.0, (NUM_JOINTS, 3)) * self._sigma[:, None]
+        if noise.inferred_error_m > 0:
+            extra = rng.normal(0.0, noise.inferred_error_m, (NUM_JOINTS, 3))
+            joints = joints + extra * inferred[:, None]
+        tracking = np.where(inferred, INFERRED, TRACKED).astype(np.int8)
+        tracking = np.minimum(tracking, body.tracking)
+        if noise.untracked_prob > 0:
+            lost = rng.random(NUM_JOINTS) < noise.untracked_prob
+            joints[lost] = np.nan
+        joints[body.tracking == NOT_TRACKED] = np.nan
+        return Body.from_arrays(body.id, joints, tracking)
