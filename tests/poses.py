@@ -57,11 +57,12 @@ def skeleton(
     left_hand_y: float | None = None,
     right_hand_y: float | None = None,
     y_offset: float = 0.0,
+    arms: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] | None = None,
 ) -> Body:
     """A person facing the sensor; ``right``/``left`` are (heading_deg or None, elevation_deg).
 
     ``left_hand_y`` / ``right_hand_y`` place that hand (arm hanging forward-down) at an exact height,
-    for the speed hand.
+    for the speed hand. ``arms`` places an arm's elbow and hand freely (offsets from its shoulder).
     """
     j = np.full((NUM_JOINTS, 3), np.nan)
     base = np.array([x, y_offset, z])
@@ -79,19 +80,30 @@ def skeleton(
     j[Joint.ShoulderLeft] = at(-HALF_SHOULDER, SHOULDER_Y)
     for side, spec, hand_y in (("Right", right, right_hand_y), ("Left", left, left_hand_y)):
         shoulder = j[Joint[f"Shoulder{side}"]]
-        if hand_y is not None:
+        if arms and side.lower() in arms:
+            # Free placement: (elbow, hand) offsets from the shoulder; the wrist sits just
+            # before the hand.
+            elbow_offset, hand_offset = (np.array(p, dtype=float) for p in arms[side.lower()])
+            elbow, hand = shoulder + elbow_offset, shoulder + hand_offset
+            wrist = hand + (elbow - hand) * (HAND / (FOREARM + HAND))
+        elif hand_y is not None:
             # A hand raised in front of the body (north, −Z) to an exact height.
             drop = hand_y - shoulder[1] - y_offset + y_offset
             length = UPPER_ARM + FOREARM + HAND
             s = max(-1.0, min(1.0, drop / length))
             c = math.sqrt(1 - s * s)
             d = np.array([0.0, s, -c])
-            elbow, wrist, hand = (shoulder + UPPER_ARM * d, shoulder + (UPPER_ARM + FOREARM) * d,
-                                  shoulder + length * d)
+            elbow, wrist, hand = (
+                shoulder + UPPER_ARM * d,
+                shoulder + (UPPER_ARM + FOREARM) * d,
+                shoulder + length * d,
+            )
         else:
             elbow, wrist, hand = arm_points(shoulder, spec[0], spec[1])
         j[Joint[f"Elbow{side}"]], j[Joint[f"Wrist{side}"]], j[Joint[f"Hand{side}"]] = (
-            elbow, wrist, hand
+            elbow,
+            wrist,
+            hand,
         )
         j[Joint[f"HandTip{side}"]] = hand + (hand - wrist) * 0.5
         j[Joint[f"Thumb{side}"]] = hand + np.array([0.0, 0.02, 0.0])
@@ -107,9 +119,15 @@ def frames(bodies_at: list[tuple[float, list[Body]]]) -> list[Frame]:
     return [Frame(t, tuple(bodies)) for t, bodies in bodies_at]
 
 
-def hold_sequence(
-    make_body, seconds: float, rate_hz: float = 30.0, t0: float = 0.0
-) -> list[Frame]:
+def hold_sequence(make_body, seconds: float, rate_hz: float = 30.0, t0: float = 0.0) -> list[Frame]:
     """``make_body(t)`` sampled at ``rate_hz`` for ``seconds``: frames at exact k / rate."""
     n = round(seconds * rate_hz)
     return [Frame(t0 + k / rate_hz, (make_body(t0 + k / rate_hz),)) for k in range(n)]
+
+
+ARM_LENGTH = UPPER_ARM + FOREARM + HAND
+
+
+def elevation_for_dy(dy: float) -> float:
+    """Arm elevation (deg from hanging) that puts a straight arm's hand ``dy`` above the shoulder."""
+    return 90.0 + math.degrees(math.asin(dy / ARM_LENGTH))
