@@ -25,11 +25,10 @@ def heading_vector(heading_deg: float) -> tuple[float, float]:
 
 
 def arm_points(
-    shoulder: np.ndarray, heading_deg: float | None, elevation_deg: float, bend: float = 0.0
+    shoulder: np.ndarray, heading_deg: float | None, elevation_deg: float
 ) -> list[np.ndarray]:
     """Elbow, wrist, hand of a straight arm pointing at a heading, raised by ``elevation_deg``
-    from hanging down (90 = horizontal). ``heading_deg=None`` hangs the arm straight down.
-    ``bend`` > 0 folds the forearm back towards the body (0..1)."""
+    from hanging down (90 = horizontal). ``heading_deg=None`` hangs the arm straight down."""
     if heading_deg is None:
         d = np.array([0.0, -1.0, 0.0])
     else:
@@ -37,12 +36,7 @@ def arm_points(
         a = math.radians(elevation_deg - 90.0)
         d = np.array([hx * math.cos(a), math.sin(a), hz * math.cos(a)])
     elbow = shoulder + UPPER_ARM * d
-    if bend:
-        back = -d * bend + np.array([0.0, 0.0, 0.0])
-        fd = d * (1 - bend) + back * 0.0 + np.array([0.0, bend, 0.0])
-        fd /= np.linalg.norm(fd)
-    else:
-        fd = d
+    fd = d
     wrist = elbow + FOREARM * fd
     hand = wrist + HAND * fd
     return [elbow, wrist, hand]
@@ -61,8 +55,8 @@ def skeleton(
 ) -> Body:
     """A person facing the sensor; ``right``/``left`` are (heading_deg or None, elevation_deg).
 
-    ``left_hand_y`` / ``right_hand_y`` place that hand (arm hanging forward-down) at an exact height,
-    for the speed hand. ``arms`` places an arm's elbow and hand freely (offsets from its shoulder).
+    ``left_hand_y`` / ``right_hand_y`` place that hand (arm straight, forward) at an exact
+    height, for the speed hand. ``arms`` places an arm's elbow and hand freely (offsets from its shoulder).
     """
     j = np.full((NUM_JOINTS, 3), np.nan)
     base = np.array([x, y_offset, z])
@@ -88,7 +82,7 @@ def skeleton(
             wrist = hand + (elbow - hand) * (HAND / (FOREARM + HAND))
         elif hand_y is not None:
             # A hand raised in front of the body (north, −Z) to an exact height.
-            drop = hand_y - shoulder[1] - y_offset + y_offset
+            drop = hand_y - shoulder[1]
             length = UPPER_ARM + FOREARM + HAND
             s = max(-1.0, min(1.0, drop / length))
             c = math.sqrt(1 - s * s)
@@ -129,5 +123,5 @@ ARM_LENGTH = UPPER_ARM + FOREARM + HAND
 
 
 def elevation_for_dy(dy: float) -> float:
-    """Arm elevation (deg from hanging) that puts a straight arm's hand ``dy`` above the shoulder."""
+    """Elevation (deg from hanging) putting a straight arm's hand ``dy`` above its shoulder."""
     return 90.0 + math.degrees(math.asin(dy / ARM_LENGTH))
