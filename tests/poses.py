@@ -56,7 +56,8 @@ def skeleton(
     """A person facing the sensor; ``right``/``left`` are (heading_deg or None, elevation_deg).
 
     ``left_hand_y`` / ``right_hand_y`` place that hand (arm straight, forward) at an exact
-    height, for the speed hand. ``arms`` places an arm's elbow and hand freely (offsets from its shoulder).
+    height, for the speed hand. ``arms`` places an arm's elbow and hand freely (offsets from
+    its shoulder).
     """
     j = np.full((NUM_JOINTS, 3), np.nan)
     base = np.array([x, y_offset, z])
