@@ -1,0 +1,22 @@
+"""Benchmarks behind ``pointbot bench``: each is a function returning a JSON-ready dict.
+
+Register a benchmark in :data:`BENCHMARKS` under the key its results appear under in
+``pointbot bench --json``. Imports happen lazily so one benchmark's heavy dependencies (a server,
+a browser) do not slow the others.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from typing import Any
+
+#: key -> "module:function"; the function takes no arguments and returns a dict.
+BENCHMARKS: dict[str, str] = {
+    "recognizer": "app.bench.recognizer:bench_recognizer",
+}
+
+
+def load(key: str) -> Callable[[], dict[str, Any]]:
+    module_name, _, function = BENCHMARKS[key].partition(":")
+    return getattr(importlib.import_module(module_name), function)

@@ -1,0 +1,84 @@
+"""Recognizer throughput and per-frame latency, streaming one frame at a time.
+
+The stream is realistic rather than trivial: synthetic people with Kinect-sized sensor noise,
+pointing now and then and standing idle in between, so the filter, the plausibility checks and
+every phase of the detector are exercised.
+"""
+
+from __future__ import annotations
+
+import gc
+import time
+
+import numpy as np
+
+from app.config import PointbotConfig
+from app.device.synthetic import BODY_PRESETS, Placement, SensorNoise, SyntheticPerson
+from app.device.synthetic.operator import VirtualOperator
+from app.pipeline.recognizer import Recognizer
+from app.pipeline.skeleton import Frame
+
+HEADINGS = (0.0, 45.0, 90.0, 270.0, 315.0, 30.0, 300.0)
+
+
+def synthetic_stream(bodies: int, seconds: float, seed: int = 0) -> list[Frame]:
+    """``bodies`` people side by side, each pointing and idling, merged into shared frames."""
+    per_body: list[list[Frame]] = []
+    shapes = list(BODY_PRESETS.values())
+    for i in range(bodies):
+        person = SyntheticPerson(
+            body_id=str(i + 1),
+            shape=shapes[i % len(shapes)],
+            placement=Placement(x_m=(i - (bodies - 1) / 2) * 0.8, z_m=2.5 + 0.3 * (i % 2)),
+        )
+        operator = VirtualOperator(person, noise=SensorNoise(), seed=seed + i)
+        frames: list[Frame] = []
+        t = 0.0
+        k = 0
+        while t < seconds:
+            frames += operator.idle(1.0 + 0.5 * (i % 3), t0=t)
+            t = operator.next_t(t, 1.0 + 0.5 * (i % 3))
+            gesture = operator.point(
+                HEADINGS[(k + i) % len(HEADINGS)], t0=t, speed_hand_height_m=0.0
+            )
+            frames += gesture.frames
+            t = gesture.t_next
+            k += 1
+        per_body.append(frames)
+    count = min(len(f) for f in per_body)
+    return [
+        Frame(per_body[0][k].t, tuple(b for frames in per_body for b in frames[k].bodies))
+        for k in range(count)
+    ]
+
+
+def bench_recognizer(config: PointbotConfig | None = None, seconds: float = 120.0) -> dict:
+    """``{"bodies_1": {...}, "bodies_6": {...}}`` with frames_per_s, p50_us, p99_us."""
+    results = {}
+    for bodies in (1, 6):
+        frames = synthetic_stream(bodies, seconds)
+        recognizer = Recognizer(config or PointbotConfig())
+        for frame in frames[:30]:  # warm up caches and lazily created state
+            recognizer.process(frame)
+        recognizer.reset()
+        latencies = np.empty(len(frames))
+        gc_was_enabled = gc.isenabled()
+        gc.disable()
+        try:
+            clock = time.perf_counter
+            start = clock()
+            for i, frame in enumerate(frames):
+                before = clock()
+                recognizer.process(frame)
+                latencies[i] = clock() - before
+            total = clock() - start
+        finally:
+            if gc_was_enabled:
+                gc.enable()
+        results[f"bodies_{bodies}"] = {
+            "frames": len(frames),
+            "frames_per_s": round(len(frames) / total, 1),
+            "p50_us": round(float(np.percentile(latencies, 50)) * 1e6, 1),
+            "p99_us": round(float(np.percentile(latencies, 99)) * 1e6, 1),
+        }
+    return results
