@@ -50,7 +50,9 @@ def detect(
         first_t = last_t = None
         bodies: set[str] = set()
         try:
-            for frame in read_recording(path, fmt, on_warning=lambda m: err.print(f"warning: {m}")):
+            for frame in read_recording(
+                path, fmt, on_warning=lambda m: err.print(f"warning: {m}", soft_wrap=True)
+            ):
                 frames += 1
                 first_t = frame.t if first_t is None else first_t
                 last_t = frame.t
@@ -59,7 +61,7 @@ def detect(
                     pointing += event["type"] == "pointing_started"
                     out.write(json.dumps({**event, "source": path.name}) + "\n")
         except (FrameFormatError, OSError, ValueError) as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False)
+            err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
             failed = True
             continue
         seconds = (last_t - first_t) if first_t is not None and last_t is not None else 0.0
