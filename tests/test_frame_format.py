@@ -208,7 +208,7 @@ def test_truncated_last_line_is_skipped_with_a_warning() -> None:
 
 def test_corrupt_line_in_the_middle_is_an_error() -> None:
     lines = ['{"t": 0, "bodies": []}\n', '{"t": 1, "bod\n', '{"t": 2, "bodies": []}\n']
-    with pytest.raises(FrameFormatError, match="x.jsonl: line 2: malformed JSON"):
+    with pytest.raises(FrameFormatError, match=r"x\.jsonl: line 2: malformed JSON"):
         list(iter_frames(lines, "x.jsonl"))
 
 
