@@ -243,11 +243,11 @@ class EverydayAction:
         if self.kind == "waving":
             angle = math.radians(45.0 + 35.0 * math.sin(tau * 1.0))
             one = np.array([math.sin(angle), 0.0, math.cos(angle)]) * 0.95 * reach
-        else:  # brushing_teeth: the hand at the mouth, scrubbing sideways.
+        else:  # brushing_teeth: the fist below the mouth (the brush reaches up), scrubbing.
             one = np.array(
                 [
                     -(half - 0.02) + 0.02 * math.sin(tau * 3.0),
-                    shape.head_above_shoulder_m - 0.07,
+                    0.45 * shape.head_above_shoulder_m,
                     0.12,
                 ]
             )

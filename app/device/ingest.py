@@ -1,0 +1,203 @@
+"""The network ingest source: frames pushed by external trackers, queued for the recognizer.
+
+The server's ``POST /api/frames`` and ``WS /ws/frames`` hand what they receive to
+:meth:`IngestSource.submit_text` / :meth:`IngestSource.submit_obj`. Those calls validate with the
+frame codec (:mod:`app.frame_format`), never block, and never let one bad frame affect the
+others: an invalid frame raises :class:`~app.frame_format.FrameFormatError` (or is reported in
+the :class:`IngestReport` of a multi-line body) and is counted. The queue is bounded; under
+overload the *oldest* frame is dropped (a pointing recognizer wants the newest pose) and counted.
+
+``t`` must increase across everything submitted, as in a file: a frame that goes back in time is
+rejected, since the recognizer's hold timing depends on it.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Any
+
+from app.device.source import Clock, RateMeter, SourceStatus
+from app.frame_format import (
+    FrameFormatError,
+    Header,
+    decode_json,
+    frame_from_obj,
+    is_header,
+    parse_header,
+)
+from app.pipeline.skeleton import Frame
+
+#: At most this many error messages are kept in an :class:`IngestReport`.
+MAX_REPORTED_ERRORS = 10
+
+
+@dataclass(slots=True)
+class IngestReport:
+    """What happened to a multi-frame submission (a JSON Lines body)."""
+
+    accepted: int = 0
+    rejected: int = 0
+    errors: list[str] = field(default_factory=list)
+
+    def to_obj(self) -> dict[str, Any]:
+        return {"accepted": self.accepted, "rejected": self.rejected, "errors": self.errors}
+
+
+class IngestSource:
+    """A bounded, thread-safe, drop-oldest queue of validated frames behind the ingest endpoints."""
+
+    def __init__(
+        self, maxsize: int = 256, idle_timeout_s: float = 2.0, clock: Clock | None = None
+    ) -> None:
+        if maxsize < 1:
+            raise ValueError(f"maxsize must be at least 1, got {maxsize}")
+        self.name = "ingest"
+        self.maxsize = maxsize
+        self.idle_timeout_s = idle_timeout_s
+        self._clock = clock or time.monotonic
+        self._queue: deque[Frame] = deque()
+        self._cond = threading.Condition()
+        self._running = False
+        self._last_t = -math.inf
+        self._last_submit: float | None = None
+        self._rate = RateMeter()
+        self._frames = 0
+        self._accepted = 0
+        self._dropped = 0
+        self._errors = 0
+        self._last_error: str | None = None
+
+    # -- producer side ---------------------------------------------------------------------------
+    def submit_obj(self, obj: Any, where: str = "frame", header: Header | None = None) -> Frame:
+        """Validates and queues one decoded frame object; raises FrameFormatError if invalid."""
+        try:
+            frame = frame_from_obj(obj, where, header or Header())
+        except FrameFormatError as error:
+            self._count_error(str(error))
+            raise
+        self.submit_frame(frame, where)
+        return frame
+
+    def submit_line(self, text: str | bytes, where: str = "frame") -> Frame:
+        """Decodes, validates and queues one JSON frame (a WebSocket message)."""
+        try:
+            obj = decode_json(text, where)
+        except FrameFormatError as error:
+            self._count_error(str(error))
+            raise
+        return self.submit_obj(obj, where)
+
+    def submit_text(self, body: str | bytes) -> IngestReport:
+        """Queues a JSON Lines body (an optional header line first); never raises on bad frames.
+
+        Each line is judged on its own: the good ones are queued, the bad ones counted and their
+        errors (naming the line) reported.
+        """
+        if isinstance(body, bytes):
+            try:
+                body = body.decode("utf-8")
+            except UnicodeDecodeError as error:
+                report = IngestReport(rejected=1, errors=[f"body: not UTF-8 ({error})"])
+                self._count_error(report.errors[0])
+                return report
+        report = IngestReport()
+        header = Header()
+        for line_no, line in enumerate(body.splitlines(), start=1):
+            if not line.strip():
+                continue
+            where = f"line {line_no}"
+            try:
+                obj = decode_json(line, where)
+                if line_no == 1 and is_header(obj):
+                    header = parse_header(obj, where)
+                    continue
+                self.submit_obj(obj, where, header)
+                report.accepted += 1
+            except FrameFormatError as error:
+                report.rejected += 1
+                if len(report.errors) < MAX_REPORTED_ERRORS:
+                    report.errors.append(str(error))
+        return report
+
+    def submit_frame(self, frame: Frame, where: str = "frame") -> None:
+        """Queues an already-built frame (in-process producers); t must increase."""
+        with self._cond:
+            if frame.t <= self._last_t:
+                error = FrameFormatError(
+                    where, f"t={frame.t} does not increase (previous t={self._last_t})"
+                )
+                self._count_error(str(error), locked=True)
+                raise error
+            self._last_t = frame.t
+            self._last_submit = self._clock()
+            if len(self._queue) >= self.maxsize:
+                self._queue.popleft()
+                self._dropped += 1
+            self._queue.append(frame)
+            self._accepted += 1
+            self._cond.notify()
+
+    def _count_error(self, message: str, locked: bool = False) -> None:
+        if locked:
+            self._errors += 1
+            self._last_error = message
+            return
+        with self._cond:
+            self._errors += 1
+            self._last_error = message
+
+    # -- consumer side (the FrameSource interface) ----------------------------------------------
+    def start(self) -> None:
+        with self._cond:
+            self._running = True
+
+    def stop(self) -> None:
+        with self._cond:
+            self._running = False
+            self._cond.notify_all()
+
+    def read(self, timeout: float | None = None) -> Frame | None:
+        """The oldest queued frame, waiting up to ``timeout``; None if none came or stopped."""
+        with self._cond:
+            if not self._running:
+                self._running = True
+            if not self._queue:
+                self._cond.wait_for(lambda: self._queue or not self._running, timeout)
+            if not self._queue:
+                return None
+            frame = self._queue.popleft()
+            self._frames += 1
+            self._rate.add(frame.t)
+            return frame
+
+    def pending(self) -> int:
+        """Frames queued and not read yet."""
+        with self._cond:
+            return len(self._queue)
+
+    def status(self) -> SourceStatus:
+        with self._cond:
+            active = (
+                self._last_submit is not None
+                and self._clock() - self._last_submit <= self.idle_timeout_s
+            )
+            return SourceStatus(
+                name=self.name,
+                connected=active,
+                running=self._running,
+                finished=False,
+                frame_rate_hz=round(self._rate.rate_hz, 3),
+                frames=self._frames,
+                frames_dropped=self._dropped,
+                errors=self._errors,
+                last_error=self._last_error,
+                detail={
+                    "queued": len(self._queue),
+                    "maxsize": self.maxsize,
+                    "accepted": self._accepted,
+                },
+            )
