@@ -25,57 +25,100 @@ class DetectionConfig(_Section):
     """When a pose counts as pointing (paper section 3.1, plus pointbot's robustness checks)."""
 
     tolerance_m: float = Field(
-        0.13, gt=0.0, le=0.5, description="Hand within this vertical distance (m) of the same "
-        "side's shoulder counts as lifted to shoulder height (paper: 13 cm)."
+        0.13,
+        gt=0.0,
+        le=0.5,
+        description="Hand within this vertical distance (m) of the same "
+        "side's shoulder counts as lifted to shoulder height (paper: 13 cm).",
     )
     hold_s: float = Field(
-        1.0, ge=0.0, le=10.0, description="The lifted pose must be held this long (s) before the "
-        "gesture is recognised (paper: 1 s)."
+        1.0,
+        ge=0.0,
+        le=10.0,
+        description="The lifted pose must be held this long (s) before the "
+        "gesture is recognised (paper: 1 s).",
     )
     release_hysteresis_m: float = Field(
-        0.05, ge=0.0, le=0.5, description="A live gesture ends only when the hand leaves the band "
-        "widened by this much (m), so jitter at the band's edge does not end and restart it."
+        0.05,
+        ge=0.0,
+        le=0.5,
+        description="A live gesture ends only when the hand leaves the band "
+        "widened by this much (m), so jitter at the band's edge does not end and restart it.",
     )
     ray_method: RayMethod = Field(
-        "shoulder-hand", description="Which line gives the direction: the paper's shoulder→hand, "
-        "or head→hand / elbow→hand for comparison."
+        "shoulder-hand",
+        description="Which line gives the direction: the paper's shoulder→hand, "
+        "or head→hand / elbow→hand for comparison.",
     )
     require_extension: bool = Field(
-        True, description="Robust: the pointing arm must be stretched out, not bent in front of "
-        "the body (rejects clapping, reading, carrying)."
+        True,
+        description="Robust: the pointing arm must be stretched out, not bent in front of "
+        "the body (rejects clapping, reading, carrying).",
     )
     min_extension: float = Field(
-        0.85, ge=0.0, le=1.0, description="Robust: shoulder→hand distance over the arm's length "
-        "(upper arm + forearm + hand); 1 is a perfectly straight arm."
+        0.85,
+        ge=0.0,
+        le=1.0,
+        description="Robust: shoulder→hand distance over the arm's length "
+        "(upper arm + forearm + hand); 1 is a perfectly straight arm.",
     )
     min_reach_m: float = Field(
-        0.30, ge=0.0, le=1.5, description="Robust: the hand must be at least this far (m) from "
-        "the shoulder in the top view."
+        0.30,
+        ge=0.0,
+        le=1.5,
+        description="Robust: the hand must be at least this far (m) from "
+        "the shoulder in the top view.",
     )
     max_spread_deg: float = Field(
-        10.0, gt=0.0, le=180.0, description="Robust: the top-view direction may wander at most "
-        "this much (deg) from its running mean during the hold (rejects waving, boxing)."
+        10.0,
+        gt=0.0,
+        le=180.0,
+        description="Robust: the top-view direction may wander at most "
+        "this much (deg) from its running mean during the hold (rejects waving, boxing).",
     )
     check_spread: bool = Field(True, description="Robust: apply max_spread_deg.")
     reject_symmetric: bool = Field(
-        True, description="Robust: both arms stretched out in parallel is pushing or pulling, "
-        "not pointing."
+        True,
+        description="Robust: both arms stretched out in parallel is pushing or pulling, "
+        "not pointing.",
     )
     symmetric_angle_deg: float = Field(
-        30.0, gt=0.0, le=90.0, description="Robust: arms whose top-view directions differ by "
-        "less than this (deg) count as parallel."
+        30.0,
+        gt=0.0,
+        le=90.0,
+        description="Robust: arms whose top-view directions differ by "
+        "less than this (deg) count as parallel.",
+    )
+    reject_contact: bool = Field(
+        True,
+        description="Robust: a hand touching another person (a handshake, passing "
+        "something over) is not pointing.",
+    )
+    contact_distance_m: float = Field(
+        0.2,
+        ge=0.0,
+        le=1.0,
+        description="Robust: a hand this close (m) to any joint of another "
+        "body counts as touching it.",
     )
     require_tracked_arm: bool = Field(
-        True, description="Robust: the pointing arm's joints must be tracked, not inferred, "
-        "when the gesture starts."
+        True,
+        description="Robust: the pointing arm's joints must be tracked, not inferred, "
+        "when the gesture starts.",
     )
     tracking_grace_s: float = Field(
-        0.2, ge=0.0, le=5.0, description="A live gesture survives the arm's joints being "
-        "untracked for this long (s) before it ends with reason 'tracking_lost'."
+        0.2,
+        ge=0.0,
+        le=5.0,
+        description="A live gesture survives the arm's joints being "
+        "untracked for this long (s) before it ends with reason 'tracking_lost'.",
     )
     update_heading_deg: float = Field(
-        2.0, ge=0.0, le=90.0, description="A live gesture emits pointing_updated when its "
-        "heading moved this much (deg) since the last event."
+        2.0,
+        ge=0.0,
+        le=90.0,
+        description="A live gesture emits pointing_updated when its "
+        "heading moved this much (deg) since the last event.",
     )
     update_speed: float = Field(
         0.1, ge=0.0, le=10.0, description="... or when its speed moved this much (px/s)."
@@ -108,12 +151,17 @@ class FilterConfig(_Section):
 
     enabled: bool = Field(True, description="Filter joints before recognition.")
     min_cutoff_hz: float = Field(
-        1.5, gt=0.0, le=30.0, description="Cutoff (Hz) when a joint is still: lower is smoother "
-        "but lags more."
+        1.5,
+        gt=0.0,
+        le=30.0,
+        description="Cutoff (Hz) when a joint is still: lower is smoother but lags more.",
     )
     beta: float = Field(
-        2.0, ge=0.0, le=100.0, description="How fast the cutoff rises with joint speed (1/m): "
-        "higher lags less during fast moves."
+        2.0,
+        ge=0.0,
+        le=100.0,
+        description="How fast the cutoff rises with joint speed (1/m): "
+        "higher lags less during fast moves.",
     )
     d_cutoff_hz: float = Field(
         1.0, gt=0.0, le=30.0, description="Cutoff (Hz) of the speed estimate."
@@ -153,8 +201,11 @@ class SensorConfig(_Section):
     """Where the sensor stands on the map."""
 
     yaw_deg: float = Field(
-        0.0, ge=-360.0, le=360.0, description="The sensor's rotation on the map (deg, clockwise) "
-        "from the paper's pose, facing south with the person facing it."
+        0.0,
+        ge=-360.0,
+        le=360.0,
+        description="The sensor's rotation on the map (deg, clockwise) "
+        "from the paper's pose, facing south with the person facing it.",
     )
 
 
@@ -162,8 +213,147 @@ class RobotConfig(_Section):
     """The simulated robot and how it follows the commands."""
 
     controller: Literal["open-loop", "feedback"] = Field(
-        "feedback", description="open-loop holds the last pointed heading (the paper); feedback "
-        "follows the pointed corridor with wall sensing."
+        "feedback",
+        description="open-loop holds the last pointed heading (the paper); feedback "
+        "follows the pointed corridor with wall sensing.",
+    )
+    radius: float = Field(
+        1.5,
+        gt=0.0,
+        le=50.0,
+        description="Robot radius (map px). With the hallway's 5 px corridors this leaves 1 px "
+        "either side, which is what makes the paper's few-degree errors hit walls.",
+    )
+    turn_rate_deg_s: float = Field(
+        360.0,
+        gt=0.0,
+        le=100000.0,
+        description="Fastest rotation toward a new heading (deg/s); the robot drives along its "
+        "current heading while it turns.",
+    )
+    turn_in_place_deg: float = Field(
+        20.0,
+        ge=0.0,
+        le=180.0,
+        description="Further than this (deg) from the commanded heading, the robot rotates in "
+        "place instead of driving its turning arc.",
+    )
+    max_speed: float = Field(
+        20.0, gt=0.0, le=1000.0, description="Commanded speeds are clipped to this (px/s)."
+    )
+    follow_updates: bool = Field(
+        True,
+        description="Steer by pointing_updated events while the arm is up; off: only the "
+        "recognised gesture's heading and speed (the paper's robot).",
+    )
+    sensor_range: float = Field(
+        80.0, gt=0.0, le=10000.0, description="Feedback: range of the simulated range rays (px)."
+    )
+    scan_rays: int = Field(
+        72,
+        ge=8,
+        le=3600,
+        description="Feedback: rays in the all-round scan that finds the corridor openings at a "
+        "decision point.",
+    )
+    corridor_tolerance_deg: float = Field(
+        45.0,
+        gt=0.0,
+        le=90.0,
+        description="Feedback: a pointed heading selects the open corridor nearest to it if "
+        "within this angle; otherwise the robot keeps its corridor and takes the choice at "
+        "the next junction.",
+    )
+    centering_gain: float = Field(
+        1.5,
+        ge=0.0,
+        le=100.0,
+        description="Feedback: steering (rad per px of offset, through atan) toward the "
+        "corridor's centre line.",
+    )
+    max_correction_deg: float = Field(
+        30.0,
+        ge=0.0,
+        le=90.0,
+        description="Feedback: largest steering away from the corridor axis (deg).",
+    )
+    slow_clearance: float = Field(
+        0.6,
+        ge=0.0,
+        le=100.0,
+        description="Feedback: closer than this (px) to a side wall, the speed is scaled down "
+        "in proportion.",
+    )
+    min_gap: float = Field(
+        0.05,
+        ge=0.0,
+        le=10.0,
+        description="Feedback: the gap (px) the controller always keeps to every wall.",
+    )
+    decel: float = Field(
+        4.0,
+        gt=0.0,
+        le=1000.0,
+        description="Feedback: braking (px/s²) when approaching a junction's centre.",
+    )
+    align_deg: float = Field(
+        10.0,
+        gt=0.0,
+        le=90.0,
+        description="Feedback: at a turn the robot rotates in place until within this of the "
+        "new corridor's axis.",
+    )
+    virtual_error_mean_deg: float = Field(
+        3.59,
+        ge=0.0,
+        le=90.0,
+        description="Virtual operator: mean absolute pointing error (deg; paper Table 1: 3.59).",
+    )
+    virtual_error_sd_deg: float = Field(
+        2.18,
+        ge=0.0,
+        le=90.0,
+        description="Virtual operator: sd of the absolute pointing error (deg; paper: 2.18).",
+    )
+    virtual_reaction_s: float = Field(
+        0.6,
+        ge=0.0,
+        le=10.0,
+        description="Virtual operator: mean delay (s) before reacting to a stopped robot.",
+    )
+    virtual_timing_sd_s: float = Field(
+        0.35,
+        ge=0.0,
+        le=10.0,
+        description="Virtual operator: sd (s) of the timing of a gesture made ahead of a "
+        "corner (a person's anticipation is imperfect).",
+    )
+    virtual_speed_hand_m: float = Field(
+        0.1,
+        ge=-2.0,
+        le=2.0,
+        description="Virtual operator: the speed hand's height above the head (m), read "
+        "through equation 2 (0.1 m gives 2.75 px/s with the default speed range).",
+    )
+    virtual_lookahead: float = Field(
+        10.0,
+        gt=0.0,
+        le=1000.0,
+        description="Virtual operator: a stopped robot is pointed at the centre line this far "
+        "(px) ahead; each retry from the same spot aims at 0.6 of the last distance, steeper.",
+    )
+    virtual_frame_rate_hz: float = Field(
+        30.0,
+        ge=1.0,
+        le=240.0,
+        description="Virtual operator: skeleton frames per second fed to the recognizer; the "
+        "simulator steps once per frame.",
+    )
+    trial_time_limit_s: float = Field(
+        400.0,
+        gt=0.0,
+        le=100000.0,
+        description="A trial that has not reached the goal by then fails.",
     )
 
 
@@ -218,6 +408,7 @@ PRESETS: dict[str, dict[str, Any]] = {
             "require_extension": True,
             "check_spread": True,
             "reject_symmetric": True,
+            "reject_contact": True,
             "require_tracked_arm": True,
         },
         "filter": {"enabled": True},
@@ -228,6 +419,7 @@ PRESETS: dict[str, dict[str, Any]] = {
             "require_extension": False,
             "check_spread": False,
             "reject_symmetric": False,
+            "reject_contact": False,
             "require_tracked_arm": False,
         },
         "filter": {"enabled": False},

@@ -148,3 +148,22 @@ def test_robust_still_catches_noisy_pointing(heading: float) -> None:
     # The filter delays band entry by a frame or two at most; the hold itself is exact.
     assert started[0]["detection_s"] == pytest.approx(1.0, abs=1e-6)
     assert 1.5 <= started[0]["t"] <= 1.5 + 3 / RATE
+
+
+def test_handshake_is_not_pointing() -> None:
+    # Two people side by side reach for each other: both hands meet at x = 0.30 m.
+    def make(t: float) -> tuple[Body, ...]:
+        return (
+            skeleton("a", x=-0.5, right=(90.0, 90.0), left_hand_y=HEAD_Y - 0.6),
+            skeleton("b", x=1.12, left=(270.0, 90.0), right_hand_y=HEAD_Y - 0.6),
+        )
+
+    frames = noisy([Frame(k / RATE, make(k / RATE)) for k in range(90)], seed=3)
+    a_hand = frames[0].bodies[0].joint("HandRight")
+    b_hand = frames[0].bodies[1].joint("HandLeft")
+    assert float(np.linalg.norm(a_hand - b_hand)) < 0.05
+    assert pointing_starts(frames, "robust") == 0
+    assert pointing_starts(frames, "paper") == 1
+    # The same reach with nobody there is a pointing gesture.
+    alone = [Frame(f.t, f.bodies[:1]) for f in frames]
+    assert pointing_starts(alone, "robust") == 1

@@ -167,13 +167,15 @@ class PointingDetector:
         tracking: list[int],
         implausible: str | None,
         config: PointbotConfig,
+        touching: frozenset[Side] = frozenset(),
     ) -> Transition | None:
+        """Advances one frame. ``touching`` names the hands that touch another body."""
         ray = config.detection.ray_method
         self.readings = {side: read_arm(rows, tracking, side, ray) for side in SIDES}
         if self.gesture is not None:
             speed = self._speed_for(self.gesture.arm, rows, tracking, config, self.gesture.speed)
             return self._continue(t, speed, implausible, config)
-        arm = self._hold(t, implausible, config)
+        arm = self._hold(t, implausible, touching, config)
         if arm is None:
             return None
         return self._start(t, arm, self._speed_for(arm.side, rows, tracking, config, None), config)
@@ -206,7 +208,9 @@ class PointingDetector:
             return fallback if fallback is not None else speed_from_height(0.0, config.speed)
         return speed_from_height(h, config.speed)
 
-    def _hold(self, t: float, implausible: str | None, config: PointbotConfig) -> ArmReading | None:
+    def _hold(
+        self, t: float, implausible: str | None, touching: frozenset[Side], config: PointbotConfig
+    ) -> ArmReading | None:
         """Advances both arms' holds; returns the arm that completed (further-reaching if both)."""
         det = config.detection
         symmetric = det.reject_symmetric and self._symmetric(config)
@@ -219,7 +223,8 @@ class PointingDetector:
                 continue
             if hold.band_since is None:
                 hold.band_since = t
-            if not self._pose_ok(reading, implausible, symmetric, config):
+            touches = config.detection.reject_contact and side in touching
+            if touches or not self._pose_ok(reading, implausible, symmetric, config):
                 hold.hold_since = None
                 continue
             direction = reading.direction

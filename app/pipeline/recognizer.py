@@ -30,9 +30,13 @@ from app.config import PointbotConfig
 from app.pipeline.one_euro import OneEuroFilter
 from app.pipeline.plausibility import count_tracked, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
-from app.pipeline.skeleton import Body, Frame
+from app.pipeline.skeleton import Body, Frame, Joint
 
 Event = dict[str, Any]
+_HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
+    ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
+    ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
+)
 EVENT_TYPES: tuple[str, ...] = (
     "pointing_started",
     "pointing_updated",
@@ -54,6 +58,9 @@ class BodyTrack:
     joints: np.ndarray | None = None
     """The joints the detector saw last (filtered when the filter is on)."""
     tracking: np.ndarray | None = None
+    rows: list[list[float]] = field(default_factory=list)
+    """``joints`` as Python lists, for the detector's scalar arithmetic."""
+    states: list[int] = field(default_factory=list)
     rejected: str | None = None
     """Why the skeleton is not a plausible person (``None``: it is)."""
     lost_reported: bool = False
@@ -120,13 +127,18 @@ class Recognizer:
         t = frame.t
         self._t = t
         transitions: dict[str, Transition] = {}
+        tracks = []
         for body in frame.bodies:
             track = self._tracks.get(body.id)
             if track is None:
                 track = self._tracks[body.id] = BodyTrack(body.id, t, t)
-            transition = self._advance(track, body, t)
+            self._observe(track, body, t)
+            tracks.append(track)
+        contacts = self._contacts(tracks)
+        for track in tracks:
+            transition = self._detect(track, t, contacts.get(track.id, frozenset()))
             if transition is not None:
-                transitions[body.id] = transition
+                transitions[track.id] = transition
 
         events: list[Event] = []
         seen = {body.id for body in frame.bodies}
@@ -178,7 +190,8 @@ class Recognizer:
             ),
         )
 
-    def _advance(self, track: BodyTrack, body: Body, t: float) -> Transition | None:
+    def _observe(self, track: BodyTrack, body: Body, t: float) -> None:
+        """Filters the body's joints and judges whether it is a plausible person."""
         config = self._config
         joints = body.joints
         if config.filter.enabled:
@@ -191,14 +204,49 @@ class Recognizer:
         track.last_seen_t = t
         track.lost_reported = False
         track.joints, track.tracking = joints, body.tracking
-        rows = joints.tolist()
-        tracking = body.tracking.tolist()
+        track.rows, track.states = joints.tolist(), body.tracking.tolist()
         track.rejected = (
-            implausibility(rows, count_tracked(tracking), config.body)
+            implausibility(track.rows, count_tracked(track.states), config.body)
             if config.body.check_plausibility
             else None
         )
-        return track.detector.update(t, rows, tracking, track.rejected, config)
+
+    def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
+        return track.detector.update(
+            t, track.rows, track.states, track.rejected, self._config, touching
+        )
+
+    def _contacts(self, tracks: list[BodyTrack]) -> dict[str, frozenset[Side]]:
+        """Which hands of each body touch another plausible body (handshakes, handing over)."""
+        det = self._config.detection
+        if len(tracks) < 2 or not det.reject_contact:
+            return {}
+        people = [tr for tr in tracks if tr.rejected is None and tr.joints is not None]
+        if len(people) < 2:
+            return {}
+        # Only a hand near shoulder height can start a gesture; most frames have none.
+        band = det.tolerance_m
+        candidates = [
+            (i, side, hand)
+            for i, tr in enumerate(people)
+            for side, hand, shoulder in _HAND_SHOULDER
+            if abs(tr.rows[hand][1] - tr.rows[shoulder][1]) <= band
+        ]
+        if not candidates:
+            return {}
+        # Absent joints move far away instead of poisoning the minimum with NaN.
+        joints = np.nan_to_num(np.stack([tr.joints for tr in people]), nan=1e6)  # (N, 25, 3)
+        owners = [i for i, _, _ in candidates]
+        points = joints[owners, [hand for _, _, hand in candidates]]  # (M, 3)
+        offsets = joints[None] - points[:, None, None]  # (M, N, 25, 3)
+        nearest = (offsets * offsets).sum(axis=-1).min(axis=-1)  # (M, N)
+        nearest[np.arange(len(candidates)), owners] = np.inf
+        hits = (nearest < det.contact_distance_m**2).any(axis=-1).tolist()
+        contacts: dict[str, set[Side]] = {}
+        for (i, side, _), hit in zip(candidates, hits, strict=True):
+            if hit:
+                contacts.setdefault(people[i].id, set()).add(side)
+        return {body_id: frozenset(sides) for body_id, sides in contacts.items()}
 
     def _tune(self, one_euro: OneEuroFilter) -> None:
         f = self._config.filter
