@@ -1,0 +1,301 @@
+"""How the robot turns pointing commands into motion: the paper's open loop, and feedback.
+
+A controller gets the operator's latest :class:`Command` (pointed heading and speed, or None when
+there is no live operator) and, each step, says which heading and speed to drive. It never
+moves the robot itself; the :mod:`~app.robot_sim.kinematics` do, so both controllers obey the
+same physics and wall contacts.
+
+``open-loop`` is the paper: hold the last pointed heading and speed. Every degree of pointing
+error becomes lateral drift (about 0.3 px per 5 px driven at 3.6°), so in a narrow corridor the
+robot reaches a wall and someone has to point again.
+
+``feedback`` is what the paper says is missing. A pointing gesture only *chooses a corridor*:
+the open direction (found by a range scan) nearest to the pointed heading. The robot then
+follows that corridor's axis, steers toward its centre from the left/right ranges, slows when a
+wall is close, never drives further than its footprint is free, and stops at the centre of the
+next junction or corner. If the operator already pointed at the next corridor (a gesture made
+ahead of the corner), it turns there without stopping; otherwise it waits to be told.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal, Protocol
+
+import numpy as np
+
+from app.config import RobotConfig
+from app.robot_sim.geometry import angle_diff, heading_vector
+from app.robot_sim.kinematics import Pose, turn_toward
+from app.robot_sim.sensing import Opening, RangeSensor
+
+ControllerName = Literal["open-loop", "feedback"]
+FeedbackMode = Literal["idle", "waiting", "turning", "driving"]
+
+#: Distance (px) to a junction's centre that counts as having arrived.
+ARRIVAL_EPS = 1e-6
+#: A ray longer than this many corridor widths counts as open space.
+OPEN_WIDTHS = 1.5
+
+
+@dataclass(frozen=True, slots=True)
+class Command:
+    """What the operator asked for: a map heading (deg, clockwise from north) and a speed (px/s)."""
+
+    heading_deg: float
+    speed: float
+
+
+@dataclass(frozen=True, slots=True)
+class Drive:
+    """What a controller asks of the robot for one step."""
+
+    heading_deg: float
+    speed: float
+
+
+class Controller(Protocol):
+    """The interface the :class:`~app.robot_sim.simulation.Simulation` drives."""
+
+    name: ControllerName
+
+    def set_command(self, command: Command | None) -> None:
+        """A new pointing command; None is the fail-safe (no operator: stop)."""
+
+    def drive(self, pose: Pose, dt: float) -> Drive:
+        """Heading and speed for the next ``dt`` seconds."""
+
+    def reset(self) -> None:
+        """Forgets everything, as at the start of a run."""
+
+    def state(self) -> dict[str, Any]:
+        """A JSON-able snapshot for views."""
+
+
+class OpenLoopController:
+    """The paper's robot: it holds the last pointed heading and speed until told otherwise."""
+
+    name: ControllerName = "open-loop"
+
+    def __init__(self, config: RobotConfig) -> None:
+        self.config = config
+        self._command: Command | None = None
+
+    def set_command(self, command: Command | None) -> None:
+        self._command = command
+
+    def drive(self, pose: Pose, dt: float) -> Drive:
+        if self._command is None:
+            return Drive(pose.heading_deg, 0.0)
+        return Drive(self._command.heading_deg, min(self._command.speed, self.config.max_speed))
+
+    def reset(self) -> None:
+        self._command = None
+
+    def state(self) -> dict[str, Any]:
+        cmd = self._command
+        return {
+            "mode": "idle" if cmd is None else "driving",
+            "command": None
+            if cmd is None
+            else {"heading_deg": cmd.heading_deg, "speed": cmd.speed},
+        }
+
+
+class FeedbackController:
+    """Corridor following with range rays: the pointing picks the corridor, the robot drives it.
+
+    The controller keeps the corridor's axis and width, arms a side's junction detector once it
+    has seen that side's wall (so the corridor it just left does not count as a junction), and
+    marks a junction's centre half a corridor width past the point where a side opened.
+    """
+
+    name: ControllerName = "feedback"
+
+    def __init__(self, config: RobotConfig, sensor: RangeSensor) -> None:
+        self.config = config
+        self.sensor = sensor
+        self.reset()
+
+    def reset(self) -> None:
+        self._desired: Command | None = None
+        self._needs_choice = False
+        self._mode: FeedbackMode = "idle"
+        self._axis: float | None = None
+        self._width: float | None = None
+        self._armed = {"left": False, "right": False}
+        self._junction: np.ndarray | None = None
+        self._last_openings: list[Opening] = []
+
+    @property
+    def mode(self) -> FeedbackMode:
+        return self._mode
+
+    @property
+    def axis_deg(self) -> float | None:
+        return self._axis
+
+    def set_command(self, command: Command | None) -> None:
+        self._desired = command
+        if command is None:
+            self._mode = "idle"
+            self._needs_choice = False
+        else:
+            self._needs_choice = True
+
+    def drive(self, pose: Pose, dt: float) -> Drive:
+        if self._desired is None:
+            self._mode = "idle"
+            return Drive(pose.heading_deg, 0.0)
+        position = pose.position
+        if self._width is None:
+            self._width = self._measure_width(position)
+        if self._needs_choice:
+            self._needs_choice = False
+            self._choose(position)
+        if self._mode in ("idle", "waiting") or self._axis is None:
+            return Drive(pose.heading_deg, 0.0)
+        if self._mode == "turning":
+            if abs(angle_diff(pose.heading_deg, self._axis)) > self.config.align_deg:
+                return Drive(self._axis, 0.0)
+            self._start_leg()
+        return self._follow(pose, dt)
+
+    # -- decisions -------------------------------------------------------------------------
+
+    def _measure_width(self, position: np.ndarray) -> float:
+        """The narrowest through-line of the free space around the robot: the corridor width."""
+        half = self.config.scan_rays // 2
+        headings = np.arange(half) * (180.0 / half)
+        forward = self.sensor.ranges(position, headings)
+        backward = self.sensor.ranges(position, headings + 180.0)
+        return float((forward + backward).min())
+
+    def _nearest_opening(self, position: np.ndarray, heading_deg: float) -> Opening | None:
+        assert self._width is not None
+        self._last_openings = self.sensor.openings(
+            position, self.config.scan_rays, OPEN_WIDTHS * self._width
+        )
+        best = min(
+            self._last_openings,
+            key=lambda o: abs(angle_diff(o.heading_deg, heading_deg)),
+            default=None,
+        )
+        tolerance = self.config.corridor_tolerance_deg
+        if best is None or abs(angle_diff(best.heading_deg, heading_deg)) > tolerance:
+            return None
+        return best
+
+    def _choose(self, position: np.ndarray) -> None:
+        """A new command: take the matching corridor now, or keep it for the next junction."""
+        assert self._desired is not None
+        best = self._nearest_opening(position, self._desired.heading_deg)
+        if self._mode == "driving" and self._axis is not None:
+            if best is None:
+                return  # mid-corridor: the choice waits for the next junction
+            off_axis = abs(angle_diff(best.heading_deg, self._axis))
+            tolerance = self.config.corridor_tolerance_deg
+            if off_axis <= tolerance:
+                return  # straight on: keep the axis (and the new speed)
+            if off_axis < 180.0 - tolerance:
+                return  # a side corridor: turn at its centre, not here
+            self._axis, self._mode = best.heading_deg, "turning"  # turn back
+            return
+        if best is None:
+            self._mode = "waiting"
+        else:
+            self._axis, self._mode = best.heading_deg, "turning"
+
+    def _start_leg(self) -> None:
+        self._mode = "driving"
+        self._armed = {"left": False, "right": False}
+        self._junction = None
+
+    def _at_junction(self, pose: Pose) -> Drive:
+        """At a junction's or corner's centre: follow the pointed corridor, or wait for one."""
+        assert self._desired is not None and self._axis is not None
+        best = self._nearest_opening(pose.position, self._desired.heading_deg)
+        if best is None:
+            self._mode = "waiting"
+            return Drive(pose.heading_deg, 0.0)
+        if abs(angle_diff(best.heading_deg, self._axis)) <= self.config.corridor_tolerance_deg:
+            self._junction = None  # straight on through the junction
+            return Drive(self._axis, 0.0)
+        self._axis, self._mode = best.heading_deg, "turning"
+        return Drive(self._axis, 0.0)
+
+    # -- corridor following ----------------------------------------------------------------
+
+    def _follow(self, pose: Pose, dt: float) -> Drive:
+        assert self._axis is not None and self._width is not None and self._desired is not None
+        cfg = self.config
+        axis, position = self._axis, pose.position
+        front, left, right = self.sensor.ranges(position, [axis, axis - 90.0, axis + 90.0])
+        open_beyond = OPEN_WIDTHS * self._width
+        closed = {"left": left <= open_beyond, "right": right <= open_beyond}
+        if closed["left"] and closed["right"]:
+            self._width = float(left + right)
+        for side, is_closed in closed.items():
+            if is_closed:
+                self._armed[side] = True
+            elif self._armed[side]:
+                self._armed[side] = False
+                if self._junction is None:
+                    self._junction = position + heading_vector(axis) * self._width / 2.0
+
+        remaining = float(front) - self._width / 2.0
+        if self._junction is not None:
+            remaining = min(remaining, float((self._junction - position) @ heading_vector(axis)))
+        if remaining <= ARRIVAL_EPS:
+            return self._at_junction(pose)
+
+        # Offset right of the centre line (px): from both walls, or the one that is there.
+        if closed["left"] and closed["right"]:
+            offset = (left - right) / 2.0
+        elif closed["right"]:
+            offset = self._width / 2.0 - right
+        elif closed["left"]:
+            offset = left - self._width / 2.0
+        else:
+            offset = 0.0
+        correction = math.degrees(math.atan(cfg.centering_gain * offset))
+        correction = max(-cfg.max_correction_deg, min(cfg.max_correction_deg, correction))
+        heading = (axis - correction) % 360.0
+
+        speed = min(self._desired.speed, cfg.max_speed)
+        speed = min(speed, math.sqrt(2.0 * cfg.decel * remaining))
+        actual = turn_toward(pose.heading_deg, heading, cfg.turn_rate_deg_s * dt)
+        along = math.cos(math.radians(angle_diff(actual, axis)))
+        if along > 1e-3:
+            speed = min(speed, remaining / (along * dt))
+        side_walls = [d for d, c in ((left, closed["left"]), (right, closed["right"])) if c]
+        if side_walls:
+            clearance = min(side_walls) - cfg.radius
+            if clearance < cfg.slow_clearance:
+                speed *= max(0.25, clearance / cfg.slow_clearance)
+        free = self.sensor.free_distance(position, actual, cfg.radius)
+        speed = max(0.0, min(speed, (free - cfg.min_gap) / dt))
+        return Drive(heading, speed)
+
+    def state(self) -> dict[str, Any]:
+        cmd = self._desired
+        return {
+            "mode": self._mode,
+            "command": None
+            if cmd is None
+            else {"heading_deg": cmd.heading_deg, "speed": cmd.speed},
+            "axis_deg": self._axis,
+            "corridor_width": self._width,
+            "junction": None if self._junction is None else self._junction.tolist(),
+            "openings": [o.heading_deg for o in self._last_openings],
+        }
+
+
+def make_controller(name: ControllerName, config: RobotConfig, sensor: RangeSensor) -> Controller:
+    """The controller called ``name`` (``open-loop`` or ``feedback``)."""
+    if name == "open-loop":
+        return OpenLoopController(config)
+    if name == "feedback":
+        return FeedbackController(config, sensor)
+    raise ValueError(f"unknown controller {name!r}: use 'open-loop' or 'feedback'")

@@ -1,0 +1,257 @@
+"""One robot on one map, stepped by a simulated clock: the object the server and experiments drive.
+
+Usage (the server's live loop, or :mod:`~app.robot_sim.experiment`)::
+
+    sim = Simulation(load_map("hallway"), config.robot)   # a RobotConfig or a PointbotConfig
+    sim.apply_events(recognizer.process(frame))            # pointing events -> commands
+    notices = sim.step(dt)                                 # advance the clock by dt seconds
+    snapshot = sim.state()                                 # JSON-able: pose, trail, metrics
+    sim.command(90.0, 2.5); sim.stop(); sim.reset()        # direct control, e.g. from REST
+    sim.set_config(new_robot_config)                       # live slider changes
+
+Event handling: ``pointing_started`` and ``pointing_updated`` become a :class:`Command` (their
+``heading_deg`` and ``speed``; a ``pointing_started`` counts as one gesture);
+``pointing_ended`` changes nothing (the robot keeps the last command, as in the paper);
+``tracking_lost`` and ``operator_changed`` stop the robot (fail-safe: no live operator, no
+motion: a new operator must point first). Unknown or malformed events are counted in
+``metrics.ignored_events`` and otherwise ignored.
+
+On wall contact the robot stops where it touched, the hit is recorded, and the command is
+dropped, so each hit needs a new gesture (the paper's "help was offered whenever the robot hit
+the wall"). A command that only presses the robot on against the wall it touched stops it
+again without counting a new hit; the next hit counts once the robot has moved free
+(:data:`REHIT_DISTANCE`). Reaching the goal ends the run: later steps do nothing.
+
+``step`` returns notices (JSON-able dicts) of what happened in the step: ``wall_hit`` (with the
+robot's centre and the touched point), ``goal_reached``, ``waiting`` (the feedback controller
+stopped at a junction and wants a gesture).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from app.config import PointbotConfig, RobotConfig
+from app.robot_sim.controllers import Command, Controller, ControllerName, make_controller
+from app.robot_sim.kinematics import Pose, move
+from app.robot_sim.map import HallwayMap
+from app.robot_sim.sensing import RangeSensor
+
+Notice = dict[str, Any]
+
+#: The trail records a point whenever the robot has moved this far (px) since the last one.
+TRAIL_SPACING = 0.25
+#: A contact counts as a new wall hit only after the robot has moved this far (px) in one step.
+REHIT_DISTANCE = 0.05
+
+
+class Simulation:
+    """The hallway, the robot and its controller, advanced only by :meth:`step`."""
+
+    def __init__(
+        self,
+        hallway: HallwayMap,
+        config: RobotConfig | PointbotConfig | None = None,
+        controller: ControllerName | None = None,
+    ) -> None:
+        self.map = hallway
+        self._config = _robot_config(config)
+        self._controller_name: ControllerName = controller or self._config.controller
+        self.sensor = RangeSensor(hallway.walls, self._config.sensor_range)
+        self.controller: Controller = make_controller(
+            self._controller_name, self._config, self.sensor
+        )
+        self.reset()
+
+    # -- control ---------------------------------------------------------------------------
+
+    @property
+    def config(self) -> RobotConfig:
+        return self._config
+
+    def set_config(self, config: RobotConfig | PointbotConfig) -> None:
+        """Applies new tunables; switching the controller restarts it (the robot stops)."""
+        new = _robot_config(config)
+        switch = new.controller != self._config.controller
+        self._config = new
+        self.sensor.max_range = new.sensor_range
+        if switch:
+            self._controller_name = new.controller
+            self.controller = make_controller(new.controller, new, self.sensor)
+        else:
+            self.controller.config = new  # type: ignore[attr-defined]
+
+    def reset(self) -> None:
+        """Back to the start, stopped, facing the first corridor, with fresh metrics."""
+        start = self.map.start
+        self.pose = Pose(float(start[0]), float(start[1]), self.map.start_heading_deg, 0.0)
+        self.controller.reset()
+        self.t = 0.0
+        self.distance = 0.0
+        self.wall_hits = 0
+        self.gestures = 0
+        self.commands = 0
+        self.ignored_events = 0
+        self.goal_reached = False
+        self.completion_time: float | None = None
+        self.hits: list[Notice] = []
+        self.trail: list[tuple[float, float]] = [(self.pose.x, self.pose.y)]
+        self._command: Command | None = None
+        self._in_contact = False
+
+    def command(self, heading_deg: float, speed: float) -> None:
+        """Steers directly (what a pointing event does): a map heading and a speed in px/s."""
+        if not (math.isfinite(heading_deg) and math.isfinite(speed)) or speed < 0:
+            raise ValueError(
+                f"command needs a finite heading and speed >= 0: {heading_deg}, {speed}"
+            )
+        self._command = Command(float(heading_deg) % 360.0, float(speed))
+        self.commands += 1
+        self.controller.set_command(self._command)
+
+    def stop(self) -> None:
+        """The fail-safe: drop the command, so the robot stops until the next one."""
+        self._command = None
+        self.controller.set_command(None)
+
+    def apply_event(self, event: dict[str, Any]) -> None:
+        """Feeds one recognizer event (see the module docstring for what each type does)."""
+        kind = event.get("type") if isinstance(event, dict) else None
+        if kind == "pointing_updated" and not self._config.follow_updates:
+            return
+        if kind in ("pointing_started", "pointing_updated"):
+            try:
+                heading, speed = float(event["heading_deg"]), float(event["speed"])
+                self.command(heading, speed)
+            except (KeyError, TypeError, ValueError):
+                self.ignored_events += 1
+                return
+            if kind == "pointing_started":
+                self.gestures += 1
+        elif kind in ("tracking_lost", "operator_changed"):
+            self.stop()
+        elif kind != "pointing_ended":
+            self.ignored_events += 1
+
+    def apply_events(self, events: list[dict[str, Any]]) -> None:
+        for event in events:
+            self.apply_event(event)
+
+    # -- time ------------------------------------------------------------------------------
+
+    @property
+    def done(self) -> bool:
+        return self.goal_reached
+
+    def step(self, dt: float, events: list[dict[str, Any]] | None = None) -> list[Notice]:
+        """Applies ``events``, then advances the clock by ``dt`` seconds."""
+        if not (math.isfinite(dt) and dt >= 0):
+            raise ValueError(f"dt must be a finite number >= 0, got {dt}")
+        if events:
+            self.apply_events(events)
+        if self.goal_reached:
+            return []
+        self.t += dt
+        notices: list[Notice] = []
+        was_waiting = getattr(self.controller, "mode", None) == "waiting"
+        drive = self.controller.drive(self.pose, dt)
+        cfg = self._config
+        result = move(
+            self.pose,
+            drive.heading_deg,
+            drive.speed,
+            dt,
+            self.map.walls,
+            cfg.radius,
+            cfg.turn_rate_deg_s,
+            cfg.turn_in_place_deg,
+        )
+        self.pose = result.pose
+        self.distance += result.distance
+        last = self.trail[-1]
+        if math.hypot(self.pose.x - last[0], self.pose.y - last[1]) >= TRAIL_SPACING:
+            self.trail.append((self.pose.x, self.pose.y))
+        if result.distance > REHIT_DISTANCE:
+            self._in_contact = False
+        if result.contact is None:
+            pass
+        elif self._in_contact:
+            self.stop()  # pressing on against the wall it touched: the same hit
+        else:
+            self._in_contact = True
+            self.wall_hits += 1
+            hit = {
+                "type": "wall_hit",
+                "t": self.t,
+                "center": result.contact.center.tolist(),
+                "point": result.contact.point.tolist(),
+            }
+            self.hits.append(hit)
+            notices.append(hit)
+            self.stop()
+        if np.hypot(*(self.pose.position - self.map.goal)) <= self.map.goal_radius:
+            self.goal_reached = True
+            self.completion_time = self.t
+            self.pose = Pose(self.pose.x, self.pose.y, self.pose.heading_deg, 0.0)
+            notices.append({"type": "goal_reached", "t": self.t})
+        elif not was_waiting and getattr(self.controller, "mode", None) == "waiting":
+            notices.append({"type": "waiting", "t": self.t})
+        return notices
+
+    # -- views -----------------------------------------------------------------------------
+
+    @property
+    def is_stopped(self) -> bool:
+        return self.pose.speed == 0.0
+
+    def metrics(self) -> dict[str, Any]:
+        """The experiment's numbers so far (the paper's Table 3 columns and more)."""
+        elapsed = self.completion_time if self.completion_time is not None else self.t
+        return {
+            "completion_time_s": self.completion_time,
+            "elapsed_s": elapsed,
+            "gestures": self.gestures,
+            "wall_hits": self.wall_hits,
+            "success": self.goal_reached,
+            "path_length": self.distance,
+            "avg_speed": self.distance / elapsed if elapsed > 0 else 0.0,
+            "commands": self.commands,
+            "ignored_events": self.ignored_events,
+        }
+
+    def state(self, trail: bool = True) -> dict[str, Any]:
+        """A JSON-able snapshot for views; ``trail=False`` leaves out the (growing) trail."""
+        cmd = self._command
+        snapshot: dict[str, Any] = {
+            "t": self.t,
+            "map": self.map.name,
+            "controller": self._controller_name,
+            "robot": {
+                "x": self.pose.x,
+                "y": self.pose.y,
+                "heading_deg": self.pose.heading_deg,
+                "speed": self.pose.speed,
+                "radius": self._config.radius,
+            },
+            "command": None
+            if cmd is None
+            else {"heading_deg": cmd.heading_deg, "speed": cmd.speed},
+            "controller_state": self.controller.state(),
+            "wall_hits": self.hits[-50:],
+            "goal_reached": self.goal_reached,
+            "metrics": self.metrics(),
+        }
+        if trail:
+            snapshot["trail"] = [list(p) for p in self.trail]
+        return snapshot
+
+
+def _robot_config(config: RobotConfig | PointbotConfig | None) -> RobotConfig:
+    if config is None:
+        return RobotConfig()
+    if isinstance(config, PointbotConfig):
+        return config.robot
+    return config
