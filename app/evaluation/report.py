@@ -1,0 +1,126 @@
+"""Rich tables of the evaluation results, with the paper's figures beside pointbot's."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from rich.table import Table
+
+from app.evaluation.summary import (
+    PAPER_MEAN_DETECTION_S,
+    PAPER_MEAN_ERROR_DEG,
+    PAPER_MEDIAN_ERROR_DEG,
+    PAPER_OVERALL_MEAN_DEG,
+    PAPER_OVERALL_SD_DEG,
+)
+
+
+def _f(value: float | None, digits: int = 2) -> str:
+    return "–" if value is None else f"{value:.{digits}f}"
+
+
+def accuracy_table(summary: dict[str, Any]) -> Table:
+    """Per direction: pointbot's error and detection figures, then the paper's (Table 1)."""
+    config = summary.get("config", {})
+    table = Table(
+        title=f"pointbot eval accuracy: preset {config.get('preset')}, ray {config.get('method')}",
+        caption="recog°: error against where the arm really pointed; detect s: from the hand "
+        "entering the band. ¹ the paper's Table 2 detection time (a different definition). "
+        f"² sd {PAPER_OVERALL_SD_DEG:.2f}.",
+        title_justify="left",
+    )
+    for name in ("dir", "found", "mean°", "median°", "sd°", "recog°", "detect s", "paper mean°",
+                 "paper med°"):  # fmt: skip
+        table.add_column(name, justify="left" if name == "dir" else "right")
+    for direction, fig in summary["directions"].items():
+        table.add_row(
+            direction,
+            f"{fig['detected']}/{fig['trials']}",
+            _f(fig["mean_error_deg"]),
+            _f(fig["median_error_deg"]),
+            _f(fig["std_error_deg"]),
+            _f(fig["mean_recognizer_error_deg"]),
+            _f(fig["mean_detection_s"], 3),
+            _f(PAPER_MEAN_ERROR_DEG.get(direction)),
+            _f(PAPER_MEDIAN_ERROR_DEG.get(direction)),
+        )
+    overall = summary["overall"]
+    table.add_section()
+    table.add_row(
+        "all",
+        f"{overall['detected']}/{overall['trials']}",
+        _f(overall["mean_error_deg"]),
+        _f(overall["median_error_deg"]),
+        _f(overall["std_error_deg"]),
+        _f(overall["mean_recognizer_error_deg"]),
+        _f(overall["mean_detection_s"], 3),
+        f"{PAPER_OVERALL_MEAN_DEG:.2f}²",
+        f"{PAPER_MEAN_DETECTION_S:.2f} s¹",
+    )
+    return table
+
+
+def target_lines(summary: dict[str, Any]) -> list[str]:
+    """The issue's two targets, met or not, in words."""
+    targets = summary["targets"]
+    overall = summary["overall"]
+    ok = {True: "[green]met[/green]", False: "[red]missed[/red]"}
+    return [
+        f"mean error {_f(overall['mean_error_deg'])}° < paper {targets['paper_mean_error_deg']}°:"
+        f" {ok[targets['mean_error_below_paper']]}",
+        f"mean detection {_f(overall['mean_detection_s'], 3)} s ≤ hold + 1 frame "
+        f"({targets['detection_limit_s']:.3f} s): {ok[targets['detection_within_limit']]}",
+    ]
+
+
+def compare_table(runs: Sequence[dict[str, Any]]) -> Table:
+    """One row per (preset, ray method) on the same trials."""
+    table = Table(
+        title="pointbot eval accuracy --compare (same trials for every row)", title_justify="left"
+    )
+    for name in ("preset", "ray", "found", "mean°", "median°", "sd°", "recog°", "detect s",
+                 "max detect s"):  # fmt: skip
+        table.add_column(name, justify="left" if name in ("preset", "ray") else "right")
+    for run in runs:
+        overall = run["overall"]
+        table.add_row(
+            run["config"]["preset"],
+            run["config"]["method"],
+            f"{overall['detected']}/{overall['trials']}",
+            _f(overall["mean_error_deg"]),
+            _f(overall["median_error_deg"]),
+            _f(overall["std_error_deg"]),
+            _f(overall["mean_recognizer_error_deg"]),
+            _f(overall["mean_detection_s"], 3),
+            _f(overall["max_detection_s"], 3),
+        )
+    return table
+
+
+def negatives_table(result: dict[str, Any]) -> Table:
+    """Pointing events per minute of non-pointing activity, per file and preset."""
+    presets = list(result["presets"])
+    table = Table(
+        title="pointbot eval negatives: pointing_started per minute (lower is better)",
+        title_justify="left",
+    )
+    table.add_column("file")
+    table.add_column("seconds", justify="right")
+    for preset in presets:
+        table.add_column(f"{preset} events", justify="right")
+        table.add_column(f"{preset} /min", justify="right")
+    for name, entry in result["files"].items():
+        cells = [name, _f(entry["seconds"], 1)]
+        for preset in presets:
+            cells += [str(entry[preset]["events"]), _f(entry[preset]["per_minute"])]
+        table.add_row(*cells)
+    table.add_section()
+    cells = ["total", _f(result["seconds"], 1)]
+    for preset in presets:
+        cells += [
+            str(result["presets"][preset]["events"]),
+            _f(result["presets"][preset]["per_minute"]),
+        ]
+    table.add_row(*cells)
+    return table
