@@ -1,9 +1,300 @@
-"""Placeholder: this command group is being written."""
+"""``pointbot record``, ``convert`` and ``send``: moving skeleton frames between sources and files.
+
+- ``record`` writes any source (synthetic, a scenario, a replay, the Azure Kinect) to a durable
+  JSONL file;
+- ``convert`` turns NTU RGB+D ``.skeleton`` files (or JSONL in another joint set) into pointbot's
+  canonical JSONL;
+- ``send`` streams a recording to a running server's ingest endpoint at its recorded rate, to
+  test the pipeline end to end as an external tracker would feed it.
+"""
 
 from __future__ import annotations
 
+import json
+import time
+import urllib.error
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Annotated, Any
+from urllib.parse import urlparse
+
 import typer
+from rich.console import Console
+
+from app.device.recorder import FrameRecorder
+from app.device.recordings import RecordingFormat, read_recording
+from app.device.source import EndOfStream, open_source_spec, parse_source_spec
+from app.frame_format import FrameFormatError, encode_frame
+from app.pipeline.skeleton import Frame
+
+err = Console(stderr=True)
 
 
 def register(app: typer.Typer) -> None:
     """Adds this module's commands to the ``pointbot`` app."""
+    app.command("record")(record)
+    app.command("convert")(convert)
+    app.command("send")(send)
+
+
+def record(
+    out: Annotated[Path, typer.Option("--out", help="The JSONL file to write.")],
+    source: Annotated[
+        str,
+        typer.Option(
+            "--source",
+            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect.",
+        ),
+    ] = "synthetic",
+    seconds: Annotated[
+        float | None, typer.Option("--seconds", help="Stop after this much stream time.")
+    ] = None,
+    max_frames: Annotated[int | None, typer.Option("--frames", help="Stop after N frames.")] = None,
+    fast: Annotated[
+        bool, typer.Option("--fast", help="Do not pace synthetic sources and replays in real time.")
+    ] = False,
+    noise: Annotated[
+        bool, typer.Option("--noise/--no-noise", help="Synthetic sources: the sensor model.")
+    ] = True,
+    seed: Annotated[int, typer.Option("--seed", help="Synthetic sources: the random seed.")] = 0,
+) -> None:
+    """Records a source to JSONL until it ends, --seconds/--frames are reached, or Ctrl-C."""
+    try:
+        name, _ = parse_source_spec(source)
+    except ValueError as error:
+        raise typer.BadParameter(str(error), param_hint="--source") from None
+    if name == "ingest":
+        raise typer.BadParameter(
+            "the ingest source is fed through a running server (pointbot serve); record there",
+            param_hint="--source",
+        )
+    if name == "synthetic" and seconds is None and max_frames is None:
+        err.print("recording the live synthetic source until Ctrl-C (or pass --seconds)")
+    options: dict[str, Any] = {}
+    if name in ("synthetic", "scenario"):
+        options = {"noise": noise, "seed": seed, "realtime": not fast}
+    elif name == "replay":
+        options = {"realtime": not fast}
+    try:
+        src = open_source_spec(source, **options)
+    except (ValueError, OSError) as error:
+        err.print(f"[red]error:[/red] {error}", highlight=False)
+        raise typer.Exit(2) from None
+    first_t: float | None = None
+    written = 0
+    try:
+        src.start()
+        with FrameRecorder(out) as recorder:
+            while True:
+                try:
+                    frame = src.read(timeout=0.5)
+                except EndOfStream:
+                    break
+                if frame is None:
+                    status = src.status()
+                    if not status.connected and status.last_error and name == "azure-kinect":
+                        err.print(f"[red]error:[/red] {status.last_error}", highlight=False)
+                        raise typer.Exit(2)
+                    continue
+                first_t = frame.t if first_t is None else first_t
+                if seconds is not None and frame.t - first_t >= seconds:
+                    break
+                recorder.write(frame)
+                written = recorder.frames
+                if max_frames is not None and written >= max_frames:
+                    break
+    except KeyboardInterrupt:
+        err.print("interrupted; the recording is complete up to the last frame")
+    except (FrameFormatError, OSError) as error:
+        err.print(f"[red]error:[/red] {error}", highlight=False)
+        raise typer.Exit(2) from None
+    finally:
+        src.stop()
+    status = src.status()
+    err.print(
+        f"recorded {written} frames to {out} "
+        f"(dropped {status.frames_dropped}, errors {status.errors})"
+    )
+
+
+def convert(
+    inputs: Annotated[list[Path], typer.Argument(help="NTU .skeleton or JSONL recordings.")],
+    out: Annotated[Path | None, typer.Option("--out", help="Output file (one input only).")] = None,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out-dir", help="Directory for the outputs (NAME.jsonl).")
+    ] = None,
+    fmt: Annotated[
+        RecordingFormat, typer.Option("--format", help="Input format; auto goes by extension.")
+    ] = "auto",
+) -> None:
+    """Converts recordings into pointbot's canonical JSONL (Kinect v2 joints, metres)."""
+    if out is not None and len(inputs) != 1:
+        raise typer.BadParameter("--out takes one input; use --out-dir for several")
+    failed = False
+    for path in inputs:
+        target = out or (out_dir or path.parent) / (path.stem + ".jsonl")
+        if target.resolve() == path.resolve():
+            err.print(f"[red]error:[/red] {path}: output would overwrite the input")
+            failed = True
+            continue
+        try:
+            with FrameRecorder(target, fsync_interval_s=None) as recorder:
+                for frame in read_recording(path, fmt, on_warning=_warn):
+                    recorder.write(frame)
+        except (FrameFormatError, OSError, ValueError) as error:
+            err.print(f"[red]error:[/red] {error}", highlight=False)
+            target.unlink(missing_ok=True)
+            failed = True
+            continue
+        err.print(f"{path} -> {target}: {recorder.frames} frames")
+    if failed:
+        raise typer.Exit(2)
+
+
+def _warn(message: str) -> None:
+    err.print(f"[yellow]warning:[/yellow] {message}", highlight=False)
+
+
+def endpoint(url: str) -> tuple[str, str]:
+    """(kind, full URL): ``ws``/``http``, with the default path added when the URL has none."""
+    parsed = urlparse(url)
+    if parsed.scheme in ("ws", "wss"):
+        kind, default = "ws", "/ws/frames"
+    elif parsed.scheme in ("http", "https"):
+        kind, default = "http", "/api/frames"
+    else:
+        raise ValueError(f"--url must start with http://, https://, ws:// or wss://, got {url!r}")
+    if parsed.path in ("", "/"):
+        url = url.rstrip("/") + default
+    return kind, url
+
+
+def paced(
+    frames: Iterator[Frame], speed: float, rebase_to: float | None, fast: bool = False
+) -> Iterator[Frame]:
+    """Frames released at their recorded rate (÷ speed), with times rebased to ``rebase_to``.
+
+    Rebasing (to the wall-clock time of the run, by default) keeps ``t`` increasing across runs,
+    which the server's ingest requires.
+    """
+    start_wall = time.monotonic()
+    first_t: float | None = None
+    for frame in frames:
+        first_t = frame.t if first_t is None else first_t
+        if not fast:
+            delay = start_wall + (frame.t - first_t) / speed - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+        if rebase_to is not None:
+            frame = Frame(rebase_to + (frame.t - first_t), frame.bodies)
+        yield frame
+
+
+def send(
+    file: Annotated[Path, typer.Argument(help="A recording: .jsonl frames or NTU .skeleton.")],
+    url: Annotated[
+        str,
+        typer.Option(
+            "--url",
+            help="Server ingest URL: http://HOST:PORT[/api/frames] or ws://HOST:PORT[/ws/frames].",
+        ),
+    ] = "ws://127.0.0.1:8000/ws/frames",
+    speed: Annotated[float, typer.Option("--speed", help="Playback speed factor.")] = 1.0,
+    fast: Annotated[bool, typer.Option("--fast", help="Send as fast as possible.")] = False,
+    loop: Annotated[bool, typer.Option("--loop", help="Repeat the recording forever.")] = False,
+    rebase: Annotated[
+        bool, typer.Option("--rebase/--no-rebase", help="Shift t to the current time.")
+    ] = True,
+    batch: Annotated[int, typer.Option("--batch", help="HTTP: frames per POST.", min=1)] = 1,
+    fmt: Annotated[
+        RecordingFormat, typer.Option("--format", help="File format; auto goes by extension.")
+    ] = "auto",
+) -> None:
+    """Streams a recording to a running server, as an external tracker would."""
+    if speed <= 0:
+        raise typer.BadParameter("--speed must be positive")
+    try:
+        kind, full_url = endpoint(url)
+    except ValueError as error:
+        raise typer.BadParameter(str(error), param_hint="--url") from None
+
+    def frames() -> Iterator[Frame]:
+        offset = time.time() if rebase else None
+        while True:
+            last = None
+            for frame in paced(read_recording(file, fmt, on_warning=_warn), speed, offset, fast):
+                last = frame
+                yield frame
+            if not loop or last is None:
+                return
+            offset = last.t + 1.0 / 30.0 if offset is not None else None
+
+    sent = rejected = 0
+    try:
+        if kind == "ws":
+            sent = _send_ws(full_url, frames())
+        else:
+            sent, rejected = _send_http(full_url, frames(), batch)
+    except KeyboardInterrupt:
+        err.print("interrupted")
+    except (FrameFormatError, OSError, ValueError) as error:
+        err.print(f"[red]error:[/red] {error}", highlight=False)
+        raise typer.Exit(2) from None
+    err.print(f"sent {sent} frames to {full_url}" + (f", {rejected} rejected" if rejected else ""))
+    if rejected:
+        raise typer.Exit(1)
+
+
+def _send_ws(url: str, frames: Iterator[Frame]) -> int:
+    from websockets.exceptions import WebSocketException
+    from websockets.sync.client import connect
+
+    sent = 0
+    try:
+        with connect(url, open_timeout=5.0) as ws:
+            for frame in frames:
+                ws.send(encode_frame(frame))
+                sent += 1
+    except WebSocketException as error:
+        raise OSError(f"{url}: {error}") from None
+    return sent
+
+
+def _send_http(url: str, frames: Iterator[Frame], batch: int) -> tuple[int, int]:
+    sent = rejected = 0
+    pending: list[str] = []
+
+    def flush() -> None:
+        nonlocal sent, rejected
+        if not pending:
+            return
+        body = ("\n".join(pending) + "\n").encode("utf-8")
+        request = urllib.request.Request(
+            url, data=body, method="POST", headers={"Content-Type": "application/x-ndjson"}
+        )
+        try:
+            with urllib.request.urlopen(request, timeout=10.0) as response:
+                reply = response.read()
+        except urllib.error.HTTPError as error:
+            detail = error.read().decode("utf-8", "replace")[:500]
+            raise OSError(f"{url}: HTTP {error.code}: {detail}") from None
+        except urllib.error.URLError as error:
+            raise OSError(f"{url}: {error.reason}") from None
+        sent += len(pending)
+        try:
+            result = json.loads(reply)
+        except ValueError:
+            result = {}
+        if isinstance(result, dict) and isinstance(result.get("rejected"), int):
+            rejected += result["rejected"]
+            for message in result.get("errors", [])[:3]:
+                _warn(f"server rejected: {message}")
+        pending.clear()
+
+    for frame in frames:
+        pending.append(encode_frame(frame))
+        if len(pending) >= batch:
+            flush()
+    flush()
+    return sent, rejected

@@ -285,3 +285,34 @@ def _lazy(module: str, attribute: str) -> Callable[..., FrameSource]:
         return getattr(importlib.import_module(module), attribute)(**options)
 
     return factory
+
+
+def parse_source_spec(spec: str) -> tuple[str, dict[str, Any]]:
+    """Splits a ``--source`` value into a source name and its options.
+
+    Accepted: ``synthetic``, ``scenario`` or ``scenario:NAME``, ``replay:PATH`` (or just a path
+    ending in .jsonl/.ndjson/.json/.skeleton), ``ingest``, ``azure-kinect``.
+    """
+    from app.device.recordings import RECORDING_SUFFIXES
+
+    name, _, argument = spec.partition(":")
+    if name == "replay":
+        if not argument:
+            raise ValueError("replay needs a file: --source replay:FILE")
+        return "replay", {"path": argument}
+    if name == "scenario":
+        return "scenario", ({"scenario": argument} if argument else {})
+    if name in SOURCE_NAMES and not argument:
+        return name, {}
+    if any(spec.lower().endswith(suffix) for suffix in RECORDING_SUFFIXES):
+        return "replay", {"path": spec}
+    raise ValueError(
+        f"unknown source {spec!r}; expected synthetic, scenario[:NAME], replay:FILE (or a "
+        "recording's path), ingest or azure-kinect"
+    )
+
+
+def open_source_spec(spec: str, **options: Any) -> FrameSource:
+    """:func:`open_source` from a ``--source`` string; ``options`` add to what it implies."""
+    name, implied = parse_source_spec(spec)
+    return open_source(name, **{**implied, **options})

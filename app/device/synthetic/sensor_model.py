@@ -133,7 +133,8 @@ class SensorModel:
         bodies = tuple(self._body(body) for body in frame.bodies)
         t = frame.t
         if noise.timestamp_jitter_s > 0:
-            t += float(np.clip(rng.normal(0.0, noise.timestamp_jitter_s), -0.01, 0.01))
+            jitter = float(np.clip(rng.normal(0.0, noise.timestamp_jitter_s), -0.01, 0.01))
+            t = max(t + jitter, 0.0) if frame.t >= 0 else t + jitter
         if dropped:
             return None
         t = max(t, self._last_t + 1e-6)
