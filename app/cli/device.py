@@ -28,7 +28,7 @@ from app.device.source import EndOfStream, open_source_spec, parse_source_spec
 from app.frame_format import FrameFormatError, encode_frame
 from app.pipeline.skeleton import Frame
 
-err = Console(stderr=True)
+err = Console(stderr=True, soft_wrap=True)
 
 
 def register(app: typer.Typer) -> None:
@@ -204,7 +204,12 @@ def send(
     fast: Annotated[bool, typer.Option("--fast", help="Send as fast as possible.")] = False,
     loop: Annotated[bool, typer.Option("--loop", help="Repeat the recording forever.")] = False,
     rebase: Annotated[
-        bool, typer.Option("--rebase/--no-rebase", help="Shift t to the current time.")
+        bool,
+        typer.Option(
+            "--rebase/--no-rebase",
+            help="Shift t to the current Unix time, so repeated sends keep t increasing (with "
+            "--fast, wait the recording's duration before re-sending).",
+        ),
     ] = True,
     batch: Annotated[int, typer.Option("--batch", help="HTTP: frames per POST.", min=1)] = 1,
     fmt: Annotated[

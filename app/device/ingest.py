@@ -111,11 +111,15 @@ class IngestSource:
                 continue
             where = f"line {line_no}"
             try:
-                obj = decode_json(line, where)
-                if line_no == 1 and is_header(obj):
-                    header = parse_header(obj, where)
-                    continue
-                self.submit_obj(obj, where, header)
+                try:
+                    obj = decode_json(line, where)
+                    if line_no == 1 and is_header(obj):
+                        header = parse_header(obj, where)
+                        continue
+                except FrameFormatError as error:
+                    self._count_error(str(error))
+                    raise
+                self.submit_obj(obj, where, header)  # counts its own errors
                 report.accepted += 1
             except FrameFormatError as error:
                 report.rejected += 1

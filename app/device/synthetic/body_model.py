@@ -150,16 +150,15 @@ class Placement:
     def right(self) -> np.ndarray:
         return heading_vector(self.facing_deg + 90.0)
 
+    def basis(self) -> np.ndarray:
+        """Rows: the body's right, up and forward axes in camera space."""
+        return np.stack([self.right, UP, self.forward])
+
     def to_camera(self, local: np.ndarray) -> np.ndarray:
         """Body-local (right, up, forward) metres above the floor point -> camera space."""
         local = np.asarray(local, dtype=np.float64)
         origin = np.array([self.x_m, self.floor_y_m, self.z_m])
-        return (
-            origin
-            + local[..., 0:1] * self.right
-            + local[..., 1:2] * UP
-            + local[..., 2:3] * self.forward
-        )
+        return origin + local @ self.basis()
 
     def direction(self, right: float, up: float, forward: float) -> np.ndarray:
         """A body-local direction (not a point) in camera axes."""
@@ -251,23 +250,25 @@ def forward_kinematics(shape: BodyShape, placement: Placement, pose: Pose) -> np
     hw = shape.hip_width_m / 2
     h = shape.height_m
 
-    def at(right: float, up: float, forward: float, torso_weight: float = 1.0) -> np.ndarray:
-        return placement.to_camera(np.array([right, up, forward])) + torso_weight * shift
-
-    j[Joint.SpineBase] = at(0.0, shape.spine_base_y, 0.0, 0.5)
-    j[Joint.SpineMid] = at(0.0, shape.spine_mid_y, -0.01 * h, 0.8)
-    j[Joint.SpineShoulder] = at(0.0, shape.spine_shoulder_y, 0.0)
-    j[Joint.Neck] = at(0.0, shape.neck_y, 0.005 * h)
-    j[Joint.Head] = at(0.0, shape.head_y, 0.012 * h)
-    for side, hip, knee, ankle, foot in (
-        ("left", Joint.HipLeft, Joint.KneeLeft, Joint.AnkleLeft, Joint.FootLeft),
-        ("right", Joint.HipRight, Joint.KneeRight, Joint.AnkleRight, Joint.FootRight),
-    ):
-        s = side_sign(side)  # type: ignore[arg-type]
-        j[hip] = at(s * hw, shape.hip_y, 0.0, 0.5)
-        j[knee] = at(s * hw * 1.05, shape.knee_y, 0.012 * h, 0.0)
-        j[ankle] = at(s * hw * 1.1, shape.ankle_y, -0.01 * h, 0.0)
-        j[foot] = at(s * hw * 1.2, shape.foot_y, 0.045 * h, 0.0)
+    # Torso and legs in one matrix product: rows of (joint, right, up, forward, torso weight).
+    spec = (
+        (Joint.SpineBase, 0.0, shape.spine_base_y, 0.0, 0.5),
+        (Joint.SpineMid, 0.0, shape.spine_mid_y, -0.01 * h, 0.8),
+        (Joint.SpineShoulder, 0.0, shape.spine_shoulder_y, 0.0, 1.0),
+        (Joint.Neck, 0.0, shape.neck_y, 0.005 * h, 1.0),
+        (Joint.Head, 0.0, shape.head_y, 0.012 * h, 1.0),
+        (Joint.HipLeft, -hw, shape.hip_y, 0.0, 0.5),
+        (Joint.KneeLeft, -hw * 1.05, shape.knee_y, 0.012 * h, 0.0),
+        (Joint.AnkleLeft, -hw * 1.1, shape.ankle_y, -0.01 * h, 0.0),
+        (Joint.FootLeft, -hw * 1.2, shape.foot_y, 0.045 * h, 0.0),
+        (Joint.HipRight, hw, shape.hip_y, 0.0, 0.5),
+        (Joint.KneeRight, hw * 1.05, shape.knee_y, 0.012 * h, 0.0),
+        (Joint.AnkleRight, hw * 1.1, shape.ankle_y, -0.01 * h, 0.0),
+        (Joint.FootRight, hw * 1.2, shape.foot_y, 0.045 * h, 0.0),
+    )
+    table = np.array([row[1:] for row in spec])
+    index = [int(row[0]) for row in spec]
+    j[index] = placement.to_camera(table[:, :3]) + table[:, 3:4] * shift
 
     for side, (sh, el, wr, ha, tip, thumb) in {
         "left": (Joint.ShoulderLeft, Joint.ElbowLeft, Joint.WristLeft, Joint.HandLeft,
