@@ -14,6 +14,8 @@ from typing import Any
 #: key -> "module:function"; the function takes no arguments and returns a dict.
 BENCHMARKS: dict[str, str] = {
     "recognizer": "app.bench.recognizer:bench_recognizer",
+    "replay": "app.bench.replay:bench_replay",
+    "memory": "app.bench.memory:bench_memory",
 }
 
 

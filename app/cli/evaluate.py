@@ -144,7 +144,7 @@ def accuracy(
         try:
             paths = write_plots(results_of_first, plots, f"({first['preset']}, {first['method']})")
         except PlotsUnavailable as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False)
+            err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
             raise typer.Exit(code=2) from None
         for path in paths:
             err.print(f"wrote {path}", highlight=False)
@@ -186,7 +186,7 @@ def negatives(
                 progress=bar.advance,
             )
         except (FrameFormatError, OSError, ValueError) as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False)
+            err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
             raise typer.Exit(code=2) from None
     if as_json:
         print(json.dumps(result, indent=2))

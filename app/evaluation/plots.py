@@ -41,7 +41,8 @@ def write_plots(results: Sequence[TrialResult], directory: Path, title: str = ""
     written = []
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.boxplot(errors, labels=names)
+    ax.boxplot(errors)
+    ax.set_xticks(range(1, len(names) + 1), names)
     ax.plot(
         range(1, len(names) + 1),
         [PAPER_MEAN_ERROR_DEG[n] for n in names],
@@ -60,7 +61,8 @@ def write_plots(results: Sequence[TrialResult], directory: Path, title: str = ""
     written.append(path)
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.boxplot(times, labels=names)
+    ax.boxplot(times)
+    ax.set_xticks(range(1, len(names) + 1), names)
     ax.set_xlabel("direction")
     ax.set_ylabel("detection time from band entry (s)")
     ax.set_title(f"Detection time per direction {title}".strip())
