@@ -1,9 +1,97 @@
-"""Placeholder: this command group is being written."""
+"""``pointbot serve``: the live app (pipeline, viser 3D view, REST + WebSocket API)."""
 
 from __future__ import annotations
 
+import signal
+import threading
+from pathlib import Path
+from typing import Annotated
+
 import typer
+from rich.console import Console
+
+from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
 
 
 def register(app: typer.Typer) -> None:
     """Adds this module's commands to the ``pointbot`` app."""
+    app.command("serve")(serve)
+
+
+def serve(
+    source: Annotated[
+        str,
+        typer.Option(
+            "--source",
+            help="synthetic (demo: a virtual operator guides the robot), replay (--file), "
+            "ingest (POST /api/frames, WS /ws/frames), azure-kinect; also live (the "
+            "interactive synthetic person) and scenario.",
+        ),
+    ] = "synthetic",
+    file: Annotated[
+        Path | None,
+        typer.Option("--file", help="Recording to replay (.jsonl or NTU .skeleton), looped."),
+    ] = None,
+    host: Annotated[str, typer.Option("--host", help="Interface for both servers.")] = "127.0.0.1",
+    port: Annotated[
+        int, typer.Option("--port", help="REST/WebSocket API and landing page.")
+    ] = 8000,
+    viser_port: Annotated[
+        int, typer.Option("--viser-port", help="3D view (viser moves to a free port if taken).")
+    ] = 8080,
+    config_file: ConfigOption = None,
+    preset: PresetOption = None,
+    overrides: SetOption = None,
+    recordings: Annotated[
+        Path, typer.Option("--recordings", help="Directory for recordings started in the app.")
+    ] = Path("recordings"),
+) -> None:
+    """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
+    from app.server import SERVE_SOURCES, start_server
+
+    console = Console(stderr=True)
+    if source not in SERVE_SOURCES:
+        raise typer.BadParameter(
+            f"unknown source {source!r}; expected one of {', '.join(SERVE_SOURCES)}",
+            param_hint="--source",
+        )
+    if source == "replay" and file is None:
+        raise typer.BadParameter("--source replay needs --file RECORDING", param_hint="--file")
+    config = build_config(config_file, preset, overrides)
+    try:
+        server = start_server(
+            config,
+            source,
+            host=host,
+            port=port,
+            viser_port=viser_port,
+            file=file,
+            recordings_dir=recordings,
+        )
+    except OSError as error:
+        console.print(f"[red]error:[/red] cannot serve on {host}:{port}: {error}")
+        raise typer.Exit(code=1) from None
+    except (ImportError, ValueError, RuntimeError) as error:
+        console.print(f"[red]error:[/red] {error}")
+        raise typer.Exit(code=1) from None
+
+    stop = threading.Event()
+
+    def on_signal(signum: int, _frame: object) -> None:
+        stop.set()
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    print(f"pointbot {source}: API and landing page  {server.api_url}/", flush=True)
+    print(f"pointbot {source}: 3D view (viser)       {server.viser_url}", flush=True)
+    print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
+    print("Ctrl-C stops.", flush=True)
+    try:
+        while not stop.wait(0.5):
+            if not server.runtime.running:
+                console.print("[red]error:[/red] the pipeline stopped")
+                break
+    finally:
+        server.stop(timeout=1.5)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    console.print("pointbot stopped.")

@@ -1,0 +1,576 @@
+"""The REST and WebSocket API: FastAPI over the :class:`~app.runtime.Runtime`, OpenAPI at /docs.
+
+Every handler is a thin view: it reads the runtime's latest snapshot, its event bus or its config,
+or hands validated input to it. Input is parsed here, not by FastAPI's body binding, so that every
+kind of bad input (too large, malformed JSON, NaN, a wrong field) gets one error shape that says
+what and where, and is counted in ``/api/health``::
+
+    422 {"detail": {"error": "frame_format", "where": "frame: bodies[0]",
+                    "message": "frame: bodies[0]: joint 'Head' has a non-finite coordinate ..."}}
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any, Literal
+
+from fastapi import FastAPI, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
+from fastapi.responses import FileResponse, JSONResponse
+from fastapi.staticfiles import StaticFiles
+from pydantic import BaseModel, Field, ValidationError
+
+from app.config import PointbotConfig
+from app.frame_format import MAX_LINE_BYTES, FrameFormatError, decode_json
+from app.ingest_link import IngestError, submit_obj, supports_ingest
+from app.pipeline.recognizer import BodyView
+from app.pipeline.skeleton import JOINT_NAMES
+from app.runtime import Runtime
+
+#: The largest request body ``POST /api/frames`` accepts (a batch of frames as a JSON array or
+#: JSON Lines); one frame is at most ``MAX_LINE_BYTES``.
+MAX_BODY_BYTES = 4 * 1024 * 1024
+MAX_CONFIG_BYTES = 64 * 1024
+#: Events a slow WebSocket client may fall behind before events to it are dropped (and counted).
+WS_QUEUE = 1000
+
+STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
+
+
+# --------------------------------------------------------------------------------------------
+# Response models
+
+
+class InputErrorsOut(BaseModel):
+    counts: dict[str, int] = Field(description="Rejected inputs by kind.")
+    total: int
+    last: str | None = Field(description="The last rejection's message.")
+
+
+class HealthOut(BaseModel):
+    status: Literal["ok", "degraded"]
+    source: str
+    source_status: Any = Field(description="What the source reports about itself.")
+    running: bool
+    uptime_s: float
+    frames: int
+    frame_rate_hz: float
+    recognizer_ms: float = Field(description="Mean (EMA) recognizer time per frame.")
+    recognizer_ms_max: float
+    loop_errors: int
+    last_loop_error: str | None
+    stream_restarts: int
+    input_errors: InputErrorsOut
+    last_event_id: int
+    event_subscribers: int
+    ws_dropped: int = Field(description="Events dropped for WebSocket clients too slow to read.")
+    scene: dict[str, Any] | None = Field(description="The viser scene's render counters.")
+    viser_url: str | None
+
+
+class GestureOut(BaseModel):
+    body_id: str | None = None
+    arm: str
+    direction: list[float]
+    heading_deg: float
+    compass: str
+    speed: float
+    detection_s: float | None = None
+
+
+class BodyOut(BaseModel):
+    id: str
+    is_operator: bool
+    rejected: str | None = Field(description="Why the skeleton is not a plausible person.")
+    phase: str = Field(description="idle, holding or pointing")
+    hold_progress: float
+    stale: bool
+    shoulder_y: dict[str, float]
+    gesture: GestureOut | None
+    joints: dict[str, list[float] | None] = Field(
+        description="Filtered joints, Kinect v2 camera metres; null where not delivered."
+    )
+    tracking: dict[str, int]
+
+
+class StateOut(BaseModel):
+    t: float | None
+    frame: int
+    operator_id: str | None
+    gesture: GestureOut | None
+    bodies: list[BodyOut]
+    robot: dict[str, Any] | None
+
+
+class EventsOut(BaseModel):
+    events: list[dict[str, Any]]
+    last_id: int = Field(description="The newest event id; pass it as ?since= to page on.")
+    oldest_id: int | None = Field(description="The oldest id still in the bounded history.")
+
+
+class IngestOut(BaseModel):
+    accepted: int
+    t: float | None = Field(description="The last accepted frame's t.")
+
+
+class RecordingOut(BaseModel):
+    recording: bool
+    path: str | None
+    frames: int
+
+
+class RecordingFileOut(BaseModel):
+    name: str
+    bytes: int
+    modified: float
+
+
+class InfoOut(BaseModel):
+    name: str = "pointbot"
+    api_url: str | None
+    viser_url: str | None
+    source: str
+
+
+# --------------------------------------------------------------------------------------------
+# Helpers
+
+
+def _body_out(view: BodyView) -> BodyOut:
+    joints: dict[str, list[float] | None] = {}
+    for name, row in zip(JOINT_NAMES, view.joints.tolist(), strict=True):
+        joints[name] = row if all(math.isfinite(v) for v in row) else None
+    return BodyOut(
+        id=view.id,
+        is_operator=view.is_operator,
+        rejected=view.rejected,
+        phase=view.phase,
+        hold_progress=float(view.hold_progress),
+        stale=view.stale,
+        shoulder_y={k: float(v) for k, v in view.shoulder_y.items() if math.isfinite(v)},
+        gesture=GestureOut(**view.gesture) if view.gesture else None,
+        joints=joints,
+        tracking={n: int(s) for n, s in zip(JOINT_NAMES, view.tracking.tolist(), strict=True)},
+    )
+
+
+def _reject(runtime: Runtime, status: int, kind: str, message: str, **extra: Any) -> HTTPException:
+    runtime.input_errors.count(kind, message)
+    return HTTPException(status, detail={"error": kind, "message": message, **extra})
+
+
+def _strict_json(text: bytes, where: str) -> Any:
+    """JSON without NaN/Infinity (which Python's json accepts but JSON does not)."""
+
+    def no_constant(name: str) -> Any:
+        raise ValueError(f"{name} is not valid JSON (numbers must be finite)")
+
+    try:
+        return json.loads(text, parse_constant=no_constant)
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise ValueError(f"{where}: malformed JSON: {error}") from None
+    except ValueError as error:
+        raise ValueError(f"{where}: {error}") from None
+
+
+async def _read_limited(request: Request, limit: int, runtime: Runtime) -> bytes:
+    """The request body, refusing (413) before reading more than ``limit`` bytes."""
+    declared = request.headers.get("content-length")
+    if declared is not None and declared.isdigit() and int(declared) > limit:
+        raise _reject(
+            runtime, 413, "too_large", f"body: {declared} bytes, over the limit of {limit}"
+        )
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > limit:
+            raise _reject(runtime, 413, "too_large", f"body: over the limit of {limit} bytes")
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def _frame_objects(body: bytes, content_type: str) -> list[tuple[str, Any]]:
+    """(where, decoded object) per frame: one object, a JSON array of them, or JSON Lines."""
+    text = body.strip()
+    if not text:
+        raise FrameFormatError("body", "empty body: send a frame object, an array or JSON Lines")
+    ndjson = "ndjson" in content_type or "jsonl" in content_type
+    if not ndjson and text[:1] in (b"{", b"["):
+        obj = decode_json(text, "body") if len(text) <= MAX_LINE_BYTES else None
+        if obj is None:  # a large batch: the per-line limit does not apply to the whole array
+            try:
+                obj = json.loads(text)
+            except (json.JSONDecodeError, UnicodeDecodeError) as error:
+                raise FrameFormatError("body", f"malformed JSON: {error}") from None
+        if isinstance(obj, list):
+            return [(f"frames[{i}]", item) for i, item in enumerate(obj)]
+        return [("frame", obj)]
+    lines = [line for line in text.split(b"\n") if line.strip()]
+    return [(f"line {i}", decode_json(line, f"line {i}")) for i, line in enumerate(lines, 1)]
+
+
+# --------------------------------------------------------------------------------------------
+# The app factory
+
+
+def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAPI:
+    """The FastAPI app over ``runtime``; ``app.state.viser_url`` is set by the server."""
+    api = FastAPI(
+        title="pointbot",
+        version="0.1.0",
+        description="Steer a robot by pointing: live state, gesture events, config and frame "
+        "ingest. The 3D view is the viser server (see `GET /api/info`).",
+    )
+    api.state.runtime = runtime
+    api.state.viser_url = None
+    api.state.api_url = None
+    api.state.ws_dropped = 0
+    api.state.scene_stats = None
+
+    # ---- status ------------------------------------------------------------------------------
+
+    @api.get("/api/health", response_model=HealthOut, tags=["status"])
+    def health() -> HealthOut:
+        """Liveness, rates, and every counter of rejected input and loop errors."""
+        stats = runtime.stats
+        try:
+            source_status = runtime.source.status()
+        except Exception as error:  # a status failure is itself worth reporting
+            source_status = {"error": str(error)}
+        if hasattr(source_status, "model_dump"):
+            source_status = source_status.model_dump()
+        elif hasattr(source_status, "__dataclass_fields__"):
+            import dataclasses
+
+            source_status = dataclasses.asdict(source_status)
+        scene_stats = api.state.scene_stats() if callable(api.state.scene_stats) else None
+        return HealthOut(
+            status="ok" if runtime.running else "degraded",
+            source=runtime.source_name,
+            source_status=source_status,
+            running=runtime.running,
+            uptime_s=time.time() - stats.started_wall,
+            frames=stats.frames,
+            frame_rate_hz=stats.frame_rate_hz,
+            recognizer_ms=stats.recognizer_ms,
+            recognizer_ms_max=stats.recognizer_ms_max,
+            loop_errors=stats.loop_errors,
+            last_loop_error=stats.last_loop_error,
+            stream_restarts=stats.restarts,
+            input_errors=InputErrorsOut(**runtime.input_errors.as_dict()),
+            last_event_id=runtime.bus.last_id,
+            event_subscribers=runtime.bus.subscriber_count,
+            ws_dropped=api.state.ws_dropped,
+            scene=scene_stats,
+            viser_url=api.state.viser_url,
+        )
+
+    @api.get("/api/info", response_model=InfoOut, tags=["status"])
+    def info() -> InfoOut:
+        """Where the viser 3D view runs (its real port) and which source feeds the pipeline."""
+        return InfoOut(
+            api_url=api.state.api_url, viser_url=api.state.viser_url, source=runtime.source_name
+        )
+
+    @api.get("/api/state", response_model=StateOut, tags=["status"])
+    def state() -> StateOut:
+        """The latest frame: bodies (filtered joints, phase, verdicts), operator, gesture, robot."""
+        snap = runtime.snapshot
+        rec = snap.recognizer
+        return StateOut(
+            t=snap.t,
+            frame=runtime.stats.frames,
+            operator_id=rec.operator_id,
+            gesture=GestureOut(**rec.gesture) if rec.gesture else None,
+            bodies=[_body_out(b) for b in rec.bodies],
+            robot=snap.robot,
+        )
+
+    # ---- events ------------------------------------------------------------------------------
+
+    @api.get("/api/events", response_model=EventsOut, tags=["events"])
+    def events(
+        since: int = Query(0, ge=0, description="Return events with id greater than this."),
+        limit: int = Query(100, ge=1, le=1000),
+    ) -> EventsOut:
+        """The bounded event history, oldest first; ids increase by one per event."""
+        return EventsOut(
+            events=runtime.bus.since(since, limit),
+            last_id=runtime.bus.last_id,
+            oldest_id=runtime.bus.oldest_id,
+        )
+
+    @api.websocket("/ws/events")
+    async def ws_events(socket: WebSocket, since: int | None = None) -> None:
+        """Every event as one JSON text message as it happens; ``?since=ID`` replays first."""
+        await socket.accept()
+        loop = asyncio.get_running_loop()
+        queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue(WS_QUEUE)
+
+        def push(record: dict[str, Any]) -> None:
+            def put() -> None:
+                try:
+                    queue.put_nowait(record)
+                except asyncio.QueueFull:
+                    api.state.ws_dropped += 1
+
+            with contextlib.suppress(RuntimeError):  # the loop closed under us: nothing to do
+                loop.call_soon_threadsafe(put)
+
+        unsubscribe = runtime.bus.subscribe(push)
+        sent = 0
+        try:
+            if since is not None:
+                for record in runtime.bus.since(since, 100_000):
+                    await socket.send_text(json.dumps(record))
+                    sent = record["id"]
+            while True:
+                record = await queue.get()
+                if record["id"] <= sent:
+                    continue
+                await socket.send_text(json.dumps(record))
+                sent = record["id"]
+        except (WebSocketDisconnect, RuntimeError):
+            pass
+        finally:
+            unsubscribe()
+
+    # ---- config ------------------------------------------------------------------------------
+
+    @api.get("/api/config", response_model=PointbotConfig, tags=["config"])
+    def get_config() -> PointbotConfig:
+        """The one config model every slider and flag reads and writes."""
+        return runtime.config
+
+    @api.patch(
+        "/api/config",
+        response_model=PointbotConfig,
+        tags=["config"],
+        openapi_extra={
+            "requestBody": {
+                "required": True,
+                "content": {
+                    "application/json": {
+                        "schema": {"type": "object"},
+                        "example": {"detection": {"hold_s": 0.5}, "speed": {"v_max": 5.0}},
+                    }
+                },
+                "description": 'A nested partial config; `{"preset": "paper"}` applies a '
+                "preset. Every open GUI follows the change.",
+            }
+        },
+    )
+    async def patch_config(request: Request) -> PointbotConfig:
+        """Validates and applies a partial config; 422 names each wrong field."""
+        body = await _read_limited(request, MAX_CONFIG_BYTES, runtime)
+        try:
+            patch = _strict_json(body, "body")
+        except ValueError as error:
+            raise _reject(runtime, 422, "json", str(error)) from None
+        if not isinstance(patch, dict):
+            raise _reject(runtime, 422, "config", "body: a config patch must be a JSON object")
+        try:
+            return runtime.patch_config(patch, origin="api")
+        except ValidationError as error:
+            problems = [
+                {
+                    "field": ".".join(str(p) for p in e["loc"]) or "(root)",
+                    "message": e["msg"],
+                    "input": e.get("input") if _jsonable(e.get("input")) else None,
+                }
+                for e in error.errors()
+            ]
+            message = "; ".join(f"{p['field']}: {p['message']}" for p in problems)
+            raise _reject(runtime, 422, "config", message, errors=problems) from None
+
+    # ---- ingest ------------------------------------------------------------------------------
+
+    @api.post(
+        "/api/frames",
+        response_model=IngestOut,
+        tags=["ingest"],
+        openapi_extra={
+            "requestBody": {
+                "required": True,
+                "content": {
+                    "application/json": {
+                        "schema": {"type": "object"},
+                        "example": {
+                            "t": 1.0,
+                            "bodies": [{"id": "1", "joints": {"Head": [0.0, 0.7, 2.0]}}],
+                        },
+                    },
+                    "application/x-ndjson": {"schema": {"type": "string"}},
+                },
+                "description": "One frame object, a JSON array of frames, or JSON Lines, in "
+                "pointbot's frame format. Needs `--source ingest`.",
+            }
+        },
+    )
+    async def post_frames(request: Request) -> IngestOut:
+        """Feeds frames to the ingest source; a bad frame is rejected whole with 422."""
+        if not supports_ingest(runtime.source):
+            raise HTTPException(
+                409,
+                detail={
+                    "error": "not_ingest",
+                    "message": f"the source is {runtime.source_name!r}; "
+                    "start with --source ingest to post frames",
+                },
+            )
+        body = await _read_limited(request, MAX_BODY_BYTES, runtime)
+        try:
+            objects = _frame_objects(body, request.headers.get("content-type", ""))
+        except FrameFormatError as error:
+            raise _reject(runtime, 422, "frame_format", str(error), where=error.where) from None
+        accepted, last_t = 0, None
+        for where, obj in objects:
+            try:
+                last_t = submit_obj(runtime.source, obj, where)
+            except IngestError as error:
+                raise _reject(
+                    runtime, 422, "frame_format", str(error), where=error.where, accepted=accepted
+                ) from None
+            accepted += 1
+        return IngestOut(accepted=accepted, t=last_t)
+
+    @api.websocket("/ws/frames")
+    async def ws_frames(socket: WebSocket) -> None:
+        """Each text message is a frame (or JSON Lines); each gets a JSON reply.
+
+        ``{"accepted": n, "t": ...}`` or ``{"error": "frame_format", "message": ..., "where":
+        ...}``; a bad message never closes the socket.
+        """
+        await socket.accept()
+        if not supports_ingest(runtime.source):
+            await socket.send_text(
+                json.dumps(
+                    {"error": "not_ingest", "message": "start with --source ingest to send frames"}
+                )
+            )
+            await socket.close(1008)
+            return
+        try:
+            while True:
+                message = await socket.receive()
+                if message.get("type") == "websocket.disconnect":
+                    break
+                data = message.get("text")
+                if data is None and message.get("bytes") is not None:
+                    data = message["bytes"].decode("utf-8", "replace")
+                if data is None:
+                    continue
+                await socket.send_text(json.dumps(_ingest_message(runtime, data)))
+        except (WebSocketDisconnect, RuntimeError):
+            pass
+
+    # ---- robot -------------------------------------------------------------------------------
+
+    @api.get("/api/robot", tags=["robot"])
+    def robot() -> dict[str, Any]:
+        """The robot: pose, command, controller state, trail, wall hits, the run's metrics."""
+        if runtime.robot is None:
+            raise HTTPException(404, detail={"error": "no_robot", "message": "no robot simulated"})
+        snap = runtime.snapshot
+        state = snap.robot if snap.robot is not None else runtime.robot.state()
+        return {**state, "map_info": getattr(runtime.robot, "map_json", None)}
+
+    @api.post("/api/robot/reset", tags=["robot"])
+    def robot_reset() -> dict[str, Any]:
+        """Back to the start with fresh metrics."""
+        if runtime.robot is None:
+            raise HTTPException(404, detail={"error": "no_robot", "message": "no robot simulated"})
+        state = runtime.reset_robot()
+        return state or {}
+
+    @api.post("/api/robot/pause", tags=["robot"])
+    def robot_pause(paused: bool = Query(True)) -> dict[str, Any]:
+        """Pauses (``?paused=true``) or resumes (``false``) the robot; gestures still count."""
+        if runtime.robot is None:
+            raise HTTPException(404, detail={"error": "no_robot", "message": "no robot simulated"})
+        runtime.set_robot_paused(paused)
+        return {"paused": paused}
+
+    # ---- recordings --------------------------------------------------------------------------
+
+    @api.get("/api/recordings", response_model=list[RecordingFileOut], tags=["recordings"])
+    def recordings() -> list[RecordingFileOut]:
+        """Recorded JSONL files, newest first."""
+        return [RecordingFileOut(**r) for r in runtime.recordings.list()]
+
+    @api.get("/api/recordings/status", response_model=RecordingOut, tags=["recordings"])
+    def recording_status() -> RecordingOut:
+        return RecordingOut(**runtime.recordings.status())
+
+    @api.post("/api/recordings/start", response_model=RecordingOut, tags=["recordings"])
+    def recording_start(
+        name: str | None = Query(None, description="File name stem; default: a timestamp."),
+    ) -> RecordingOut:
+        """Starts recording every frame the pipeline sees, in the frame format (JSON Lines)."""
+        try:
+            return RecordingOut(**runtime.recordings.start(name))
+        except ValueError as error:
+            raise _reject(runtime, 422, "recording", str(error)) from None
+
+    @api.post("/api/recordings/stop", response_model=RecordingOut, tags=["recordings"])
+    def recording_stop() -> RecordingOut:
+        return RecordingOut(**runtime.recordings.stop())
+
+    # ---- the landing page --------------------------------------------------------------------
+
+    if static_dir is not None and static_dir.is_dir():
+        api.mount("/static", StaticFiles(directory=static_dir), name="static")
+        index = static_dir / "index.html"
+
+        @api.get("/", include_in_schema=False)
+        def landing() -> FileResponse:
+            return FileResponse(index)
+
+    else:
+
+        @api.get("/", include_in_schema=False)
+        def landing_missing() -> JSONResponse:
+            return JSONResponse(
+                {"message": "pointbot API; see /docs", "viser_url": api.state.viser_url}
+            )
+
+    return api
+
+
+def _ingest_message(runtime: Runtime, data: str) -> dict[str, Any]:
+    """One WebSocket ingest message -> its reply (errors counted like REST ones)."""
+    if len(data) > MAX_BODY_BYTES:
+        message = f"message: {len(data)} bytes, over the limit of {MAX_BODY_BYTES}"
+        runtime.input_errors.count("too_large", message)
+        return {"error": "too_large", "message": message}
+    try:
+        objects = _frame_objects(data.encode("utf-8"), "")
+    except FrameFormatError as error:
+        runtime.input_errors.count("frame_format", str(error))
+        return {"error": "frame_format", "message": str(error), "where": error.where}
+    accepted, last_t = 0, None
+    for where, obj in objects:
+        try:
+            last_t = submit_obj(runtime.source, obj, where)
+        except IngestError as error:
+            runtime.input_errors.count("frame_format", str(error))
+            return {
+                "error": "frame_format",
+                "message": str(error),
+                "where": error.where,
+                "accepted": accepted,
+            }
+        accepted += 1
+    return {"accepted": accepted, "t": last_t}
+
+
+def _jsonable(value: Any) -> bool:
+    try:
+        json.dumps(value, allow_nan=False)
+    except (TypeError, ValueError):
+        return False
+    return True

@@ -1,0 +1,24 @@
+"""How the API hands frames to a source that accepts them (issue 3's ``IngestSource``).
+
+A source accepts ingest when it has ``submit_obj(obj, where)``, which validates with the frame
+codec and raises :class:`~app.frame_format.FrameFormatError` (naming where and what) for a bad
+frame, counting it itself; the API counts it too, in ``/api/health``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from app.frame_format import FrameFormatError
+
+IngestError = FrameFormatError
+
+
+def supports_ingest(source: Any) -> bool:
+    return callable(getattr(source, "submit_obj", None))
+
+
+def submit_obj(source: Any, obj: Any, where: str = "frame") -> float:
+    """Validates and queues one decoded frame object; returns its ``t``."""
+    frame = source.submit_obj(obj, where)
+    return float(frame.t)

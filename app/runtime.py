@@ -1,0 +1,504 @@
+"""The pipeline loop: one thread moves frames from the source through the recognizer to the robot.
+
+Views never touch the recognizer or the robot directly: the loop thread is their only user, so
+neither needs a lock. What views see is an immutable :class:`Snapshot` the loop publishes after
+every frame (latest wins: a slow view skips frames instead of slowing the pipeline down) and the
+events on the :class:`EventBus`, a bounded history with increasing ids that the REST API pages
+through and the WebSockets subscribe to.
+
+Config changes may come from any thread (a REST PATCH, a GUI slider): :meth:`Runtime.patch_config`
+validates them at once, so the caller gets its error, and the loop applies the new model to the
+recognizer before its next frame. Every view is told through :meth:`Runtime.on_config`, which is
+how a PATCH moves the slider in every open browser.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import threading
+import time
+from collections import Counter, deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+from app.config import PRESETS, PointbotConfig
+from app.pipeline.recognizer import Event, Recognizer, RecognizerState
+from app.pipeline.skeleton import Frame
+
+log = logging.getLogger("pointbot.runtime")
+
+#: Events kept for ``GET /api/events``; older ones are dropped (the ids keep increasing).
+EVENT_HISTORY = 2000
+
+
+@runtime_checkable
+class FrameSource(Protocol):
+    """What the loop needs of a source (issue 3's ``FrameSource`` has exactly this shape)."""
+
+    def start(self) -> None: ...
+
+    def stop(self) -> None: ...
+
+    def read(self, timeout: float | None = None) -> Frame | None: ...
+
+    def status(self) -> Any: ...
+
+
+class RobotLink(Protocol):
+    """What the loop needs of the simulated robot (adapted from issue 4 in ``app.sim_link``)."""
+
+    def handle(self, events: list[Event], frame: Frame) -> list[Event]:
+        """Takes the recognizer's events of one frame, advances to ``frame.t``; robot events."""
+        ...
+
+    def state(self) -> dict[str, Any]: ...
+
+    def reset(self) -> list[Event]: ...
+
+    def set_config(self, config: PointbotConfig) -> None: ...
+
+    @property
+    def paused(self) -> bool: ...
+
+    @paused.setter
+    def paused(self, value: bool) -> None: ...
+
+
+# --------------------------------------------------------------------------------------------
+# Event bus
+
+
+Subscriber = Callable[[dict[str, Any]], None]
+
+
+class EventBus:
+    """A bounded, thread-safe event history with increasing ids, plus push subscribers.
+
+    Subscribers are called on the publishing thread and must not block (the WebSocket handler
+    hands each event to its event loop with ``call_soon_threadsafe``).
+    """
+
+    def __init__(self, history: int = EVENT_HISTORY) -> None:
+        self._lock = threading.Lock()
+        self._history: deque[dict[str, Any]] = deque(maxlen=history)
+        self._next_id = 1
+        self._subscribers: list[Subscriber] = []
+        self.counts: Counter[str] = Counter()
+
+    def publish(self, event: Event) -> dict[str, Any]:
+        """Stamps an id and the wall time on a copy of ``event``, stores it, pushes it."""
+        with self._lock:
+            record = {"id": self._next_id, "wall_time": time.time(), **event}
+            self._next_id += 1
+            self._history.append(record)
+            self.counts[str(event.get("type"))] += 1
+            subscribers = tuple(self._subscribers)
+        for subscriber in subscribers:
+            try:
+                subscriber(record)
+            except Exception:  # a broken view must not break the pipeline
+                log.exception("event subscriber failed")
+        return record
+
+    def since(self, after_id: int = 0, limit: int = 100) -> list[dict[str, Any]]:
+        """Events with ``id > after_id``, oldest first, at most ``limit``."""
+        with self._lock:
+            return [e for e in self._history if e["id"] > after_id][:limit]
+
+    def latest(self, limit: int) -> list[dict[str, Any]]:
+        with self._lock:
+            return list(self._history)[-limit:] if limit > 0 else []
+
+    @property
+    def last_id(self) -> int:
+        with self._lock:
+            return self._next_id - 1
+
+    @property
+    def oldest_id(self) -> int | None:
+        with self._lock:
+            return self._history[0]["id"] if self._history else None
+
+    def subscribe(self, subscriber: Subscriber) -> Callable[[], None]:
+        """Adds a push subscriber; returns the function that removes it."""
+        with self._lock:
+            self._subscribers.append(subscriber)
+
+        def unsubscribe() -> None:
+            with self._lock:
+                if subscriber in self._subscribers:
+                    self._subscribers.remove(subscriber)
+
+        return unsubscribe
+
+    @property
+    def subscriber_count(self) -> int:
+        with self._lock:
+            return len(self._subscribers)
+
+
+# --------------------------------------------------------------------------------------------
+# Snapshots and statistics
+
+
+@dataclass(frozen=True, slots=True)
+class Snapshot:
+    """Everything a view draws for one frame; immutable, handed over by reference."""
+
+    version: int
+    t: float | None
+    frame: Frame | None
+    recognizer: RecognizerState
+    robot: dict[str, Any] | None
+    config: PointbotConfig
+
+
+@dataclass(slots=True)
+class Stats:
+    """Counters and rates for ``/api/health`` and the status panel (loop thread writes)."""
+
+    started_wall: float = field(default_factory=time.time)
+    frames: int = 0
+    frame_rate_hz: float = 0.0
+    recognizer_ms: float = 0.0
+    recognizer_ms_max: float = 0.0
+    loop_errors: int = 0
+    last_loop_error: str | None = None
+    restarts: int = 0
+    """Times the stream's t went backwards (a replay looping) and the recognizer was reset."""
+    _last_arrival: float | None = None
+
+    def frame_arrived(self, recognizer_s: float) -> None:
+        now = time.perf_counter()
+        if self._last_arrival is not None:
+            interval = now - self._last_arrival
+            if interval > 0:
+                rate = 1.0 / interval
+                self.frame_rate_hz = (
+                    rate if self.frame_rate_hz == 0 else 0.9 * self.frame_rate_hz + 0.1 * rate
+                )
+        self._last_arrival = now
+        ms = recognizer_s * 1000.0
+        self.recognizer_ms = ms if self.frames == 0 else 0.9 * self.recognizer_ms + 0.1 * ms
+        self.recognizer_ms_max = max(self.recognizer_ms_max, ms)
+        self.frames += 1
+
+    def stalled(self, after_s: float = 1.0) -> None:
+        """Decays the frame rate to 0 when no frame came for a while (so the GUI shows it)."""
+        if self._last_arrival is not None and time.perf_counter() - self._last_arrival > after_s:
+            self.frame_rate_hz = 0.0
+
+
+class InputErrors:
+    """Counts rejected input by kind ("frame_format", "json", "too_large", "config") with the
+    last message, for ``/api/health``; thread-safe."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self.counts: Counter[str] = Counter()
+        self.last: str | None = None
+
+    def count(self, kind: str, message: str) -> None:
+        with self._lock:
+            self.counts[kind] += 1
+            self.last = f"{kind}: {message}"[:500]
+
+    def as_dict(self) -> dict[str, Any]:
+        with self._lock:
+            return {
+                "counts": dict(self.counts),
+                "total": sum(self.counts.values()),
+                "last": self.last,
+            }
+
+
+# --------------------------------------------------------------------------------------------
+# The runtime
+
+
+ConfigListener = Callable[[PointbotConfig, str], None]
+FrameHook = Callable[[Snapshot], None]
+
+
+class Runtime:
+    """Owns the loop thread; the single place where source, recognizer and robot meet."""
+
+    def __init__(
+        self,
+        config: PointbotConfig,
+        source: FrameSource,
+        robot: RobotLink | None = None,
+        *,
+        source_name: str = "custom",
+        bus: EventBus | None = None,
+        recordings_dir: str | Path = "recordings",
+    ) -> None:
+        self.source = source
+        self.source_name = source_name
+        self.robot = robot
+        self.bus = bus or EventBus()
+        self.stats = Stats()
+        self.input_errors = InputErrors()
+        self._recognizer = Recognizer(config)
+        self._config = config
+        self._config_lock = threading.Lock()
+        self._pending_config: PointbotConfig | None = None
+        self._config_listeners: list[ConfigListener] = []
+        self._frame_hooks: list[FrameHook] = []
+        self._commands: deque[Callable[[], None]] = deque()
+        self._snapshot_cond = threading.Condition()
+        self._snapshot = Snapshot(0, None, None, self._recognizer.state(), None, config)
+        if robot is not None:
+            robot.set_config(config)
+            self._snapshot = Snapshot(
+                0, None, None, self._recognizer.state(), robot.state(), config
+            )
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._last_t = -math.inf
+        self.recorder: Any = None
+        """An object with ``write(frame)`` the loop feeds every frame to (the recordings)."""
+        from app.recording_link import RecordingManager
+
+        self.recordings = RecordingManager(self, recordings_dir)
+
+    # ---- lifecycle -------------------------------------------------------------------------
+
+    def start(self) -> None:
+        if self._thread is not None:
+            return
+        self.source.start()
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, name="pointbot-pipeline", daemon=True)
+        self._thread.start()
+
+    def stop(self, timeout: float = 1.0) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout)
+            self._thread = None
+        try:
+            self.source.stop()
+        except Exception:
+            log.exception("source stop failed")
+        with self._snapshot_cond:
+            self._snapshot_cond.notify_all()
+
+    @property
+    def running(self) -> bool:
+        return self._thread is not None and self._thread.is_alive()
+
+    # ---- config ----------------------------------------------------------------------------
+
+    @property
+    def config(self) -> PointbotConfig:
+        with self._config_lock:
+            return self._config
+
+    def patch_config(self, patch: dict[str, Any], origin: str = "api") -> PointbotConfig:
+        """Validates a nested partial patch and applies it; raises pydantic's ValidationError.
+
+        ``{"preset": "paper"}`` applies the preset's values first. A patch that changes a value
+        a preset governs, without naming a preset, makes the config ``custom``.
+        """
+        with self._config_lock:
+            current = self._config
+            patch = dict(patch)
+            preset = patch.pop("preset", None)
+            base = current
+            if preset in PRESETS:
+                base = current.with_preset(preset)
+            elif preset is not None:
+                patch["preset"] = preset  # "custom" or invalid: let validation judge
+            new = base.patched(patch)
+            if preset is None and new.preset in PRESETS and _leaves_preset(new):
+                new = new.patched({"preset": "custom"})
+            if new == current:
+                return current
+            self._config = new
+            self._pending_config = new
+            listeners = tuple(self._config_listeners)
+        self.bus.publish(
+            {"type": "config_changed", "t": self._snapshot.t, "origin": origin, "patch": patch}
+        )
+        for listener in listeners:
+            try:
+                listener(new, origin)
+            except Exception:
+                log.exception("config listener failed")
+        return new
+
+    def set_config(self, config: PointbotConfig, origin: str = "api") -> PointbotConfig:
+        """Replaces the whole config (``--config FILE``, a GUI preset)."""
+        return self.patch_config(config.model_dump(), origin)
+
+    def on_config(self, listener: ConfigListener) -> None:
+        with self._config_lock:
+            self._config_listeners.append(listener)
+
+    # ---- commands into the loop thread ---------------------------------------------------------
+
+    def call_in_loop(self, command: Callable[[], None]) -> None:
+        """Runs ``command`` on the loop thread before the next frame (robot reset, pause)."""
+        self._commands.append(command)
+
+    def add_frame_hook(self, hook: FrameHook) -> None:
+        """``hook(snapshot)`` runs on the loop thread after every frame (the virtual operator)."""
+        self._frame_hooks.append(hook)
+
+    def reset_robot(self) -> dict[str, Any] | None:
+        """Resets the robot now, from any thread, and returns its new state."""
+        if self.robot is None:
+            return None
+        done = threading.Event()
+
+        def reset() -> None:
+            assert self.robot is not None
+            for event in self.robot.reset():
+                self.bus.publish(event)
+            self._publish_snapshot(self._snapshot.frame)
+            done.set()
+
+        if self.running:
+            self.call_in_loop(reset)
+            done.wait(2.0)
+        else:
+            reset()
+        return self.robot.state()
+
+    def set_robot_paused(self, paused: bool) -> None:
+        if self.robot is None:
+            return
+
+        def apply() -> None:
+            assert self.robot is not None
+            if self.robot.paused != paused:
+                self.robot.paused = paused
+                self.bus.publish(
+                    {"type": "robot_paused" if paused else "robot_resumed", "t": self._snapshot.t}
+                )
+
+        if self.running:
+            self.call_in_loop(apply)
+        else:
+            apply()
+
+    # ---- snapshots ---------------------------------------------------------------------------
+
+    @property
+    def snapshot(self) -> Snapshot:
+        return self._snapshot
+
+    def wait_snapshot(self, after_version: int, timeout: float) -> Snapshot:
+        """The latest snapshot once it is newer than ``after_version`` (or on timeout)."""
+        with self._snapshot_cond:
+            if self._snapshot.version <= after_version and not self._stop.is_set():
+                self._snapshot_cond.wait(timeout)
+            return self._snapshot
+
+    # ---- the loop ----------------------------------------------------------------------------
+
+    def process_frame(self, frame: Frame) -> list[dict[str, Any]]:
+        """One pipeline step; the loop calls it, benchmarks and tests may call it directly."""
+        self._apply_pending()
+        if frame.t <= self._last_t:
+            self._recognizer.reset()
+            self.stats.restarts += 1
+        self._last_t = frame.t
+        started = time.perf_counter()
+        events = self._recognizer.process(frame)
+        elapsed = time.perf_counter() - started
+        self.stats.frame_arrived(elapsed)
+        published = [self.bus.publish(e) for e in events]
+        if self.robot is not None:
+            published += [self.bus.publish(e) for e in self.robot.handle(events, frame)]
+        if self.recorder is not None:
+            try:
+                self.recorder.write(frame)
+            except Exception as error:  # a full disk must not stop the pipeline
+                log.exception("recording failed")
+                self.input_errors.count("recording", str(error))
+                with contextlib.suppress(Exception):
+                    self.recorder.stop()
+        snapshot = self._publish_snapshot(frame)
+        for hook in self._frame_hooks:
+            hook(snapshot)
+        return published
+
+    def _publish_snapshot(self, frame: Frame | None) -> Snapshot:
+        snapshot = Snapshot(
+            version=self._snapshot.version + 1,
+            t=frame.t if frame is not None else None,
+            frame=frame,
+            recognizer=self._recognizer.state(),
+            robot=self.robot.state() if self.robot is not None else None,
+            config=self.config,
+        )
+        with self._snapshot_cond:
+            self._snapshot = snapshot
+            self._snapshot_cond.notify_all()
+        return snapshot
+
+    def _apply_pending(self) -> None:
+        while self._commands:
+            command = self._commands.popleft()
+            try:
+                command()
+            except Exception as error:
+                self._loop_error(error)
+        with self._config_lock:
+            pending, self._pending_config = self._pending_config, None
+        if pending is not None:
+            self._recognizer.config = pending
+            if self.robot is not None:
+                self.robot.set_config(pending)
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            try:
+                self._apply_pending()
+                frame = self.source.read(0.1)
+                if frame is None:
+                    self.stats.stalled()
+                    continue
+                self.process_frame(frame)
+            except Exception as error:  # one bad frame must never end the loop
+                self._loop_error(error)
+                time.sleep(0.01)
+
+    def _loop_error(self, error: BaseException) -> None:
+        self.stats.loop_errors += 1
+        self.stats.last_loop_error = f"{type(error).__name__}: {error}"
+        log.exception("pipeline step failed")
+
+
+def _leaves_preset(config: PointbotConfig) -> bool:
+    """Whether ``config`` no longer holds the values of the preset it names."""
+    values = config.model_dump()
+    for section, fields in PRESETS[config.preset].items():
+        for name, value in fields.items():
+            if values[section][name] != value:
+                return True
+    return False
+
+
+def flatten(values: dict[str, Any], prefix: str = "") -> Iterable[tuple[str, Any]]:
+    """``{"a": {"b": 1}}`` -> ``("a.b", 1)``: the dotted paths the GUI bindings use."""
+    for key, value in values.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict):
+            yield from flatten(value, f"{path}.")
+        else:
+            yield path, value
+
+
+def nest(path: str, value: Any) -> dict[str, Any]:
+    """``nest("a.b", 1)`` -> ``{"a": {"b": 1}}``: a one-value config patch."""
+    out: dict[str, Any] = value
+    for key in reversed(path.split(".")):
+        out = {key: out}
+    return out

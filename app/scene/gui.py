@@ -1,0 +1,365 @@
+"""The viser GUI: folders bound to the one config model, robot and source controls, status, log.
+
+Binding works both ways through the runtime, never around it: a control's change becomes a
+config patch (validated like a REST PATCH; a refused value springs back and the browser gets a
+notification saying why), and every config change, from wherever it came, is written back to
+every bound control, which viser broadcasts to every open browser. Server-side assignments also
+fire viser's update callbacks (with no client), which the binding ignores, so nothing loops.
+
+Slider ranges and hover hints come from the config model's ``Field`` bounds and descriptions, so
+a slider cannot offer a value the model would refuse.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import viser
+from annotated_types import Ge, Gt, Le, Lt
+from pydantic import BaseModel, ValidationError
+
+from app.config import PointbotConfig
+from app.runtime import Runtime, Snapshot, nest
+
+log = logging.getLogger("pointbot.scene")
+
+
+def field_info(path: str) -> tuple[float | None, float | None, str, Any]:
+    """(lower bound, upper bound, description, annotation) of a dotted config field."""
+    model: type[BaseModel] = PointbotConfig
+    *sections, name = path.split(".")
+    for section in sections:
+        model = model.model_fields[section].annotation  # type: ignore[assignment]
+    info = model.model_fields[name]
+    lo = hi = None
+    for meta in info.metadata:
+        if isinstance(meta, Ge):
+            lo = float(meta.ge)  # type: ignore[arg-type]
+        elif isinstance(meta, Gt):
+            lo = float(meta.gt)  # type: ignore[arg-type]
+        elif isinstance(meta, Le):
+            hi = float(meta.le)  # type: ignore[arg-type]
+        elif isinstance(meta, Lt):
+            hi = float(meta.lt)  # type: ignore[arg-type]
+    return lo, hi, info.description or "", info.annotation
+
+
+def config_value(config: PointbotConfig, path: str) -> Any:
+    value: Any = config
+    for part in path.split("."):
+        value = getattr(value, part)
+    return value
+
+
+class ConfigBindings:
+    """Dotted config paths bound to GUI inputs, kept equal to the runtime's config."""
+
+    def __init__(self, runtime: Runtime) -> None:
+        self.runtime = runtime
+        self.handles: dict[str, Any] = {}
+        self._lock = threading.Lock()
+        runtime.on_config(self._config_changed)
+
+    def bind(self, path: str, handle: Any, cast: Callable[[Any], Any] = lambda v: v) -> Any:
+        self.handles[path] = handle
+
+        @handle.on_update
+        def _(event: viser.GuiEvent) -> None:
+            if event.client is None:  # our own write-back (see the module docstring)
+                return
+            value = cast(handle.value)
+            if config_value(self.runtime.config, path) == value:
+                return
+            try:
+                self.runtime.patch_config(nest(path, value), origin="gui")
+            except ValidationError as error:
+                problem = "; ".join(e["msg"] for e in error.errors())
+                self.runtime.input_errors.count("config", f"{path}: {problem}")
+                handle.value = config_value(self.runtime.config, path)
+                event.client.add_notification(
+                    title=f"{path} refused", body=problem, auto_close_seconds=5.0, color="red"
+                )
+
+        return handle
+
+    def sync(self, config: PointbotConfig) -> None:
+        with self._lock:
+            for path, handle in self.handles.items():
+                value = config_value(config, path)
+                if handle.value != value:
+                    handle.value = value
+
+    def _config_changed(self, config: PointbotConfig, origin: str) -> None:
+        self.sync(config)
+
+
+def _slider(
+    gui: viser.GuiApi,
+    bindings: ConfigBindings,
+    path: str,
+    label: str,
+    step: float,
+    lo: float | None = None,
+    hi: float | None = None,
+) -> Any:
+    """A slider over the field's bounds (or a narrower display range), with its description."""
+    f_lo, f_hi, description, _ = field_info(path)
+    lo = f_lo if lo is None else lo
+    hi = f_hi if hi is None else hi
+    assert lo is not None and hi is not None, path
+    value = float(config_value(bindings.runtime.config, path))
+    handle = gui.add_slider(
+        label,
+        min=lo,
+        max=hi,
+        step=step,
+        initial_value=min(max(value, lo), hi),
+        hint=description,
+    )
+    return bindings.bind(path, handle, float)
+
+
+def _checkbox(gui: viser.GuiApi, bindings: ConfigBindings, path: str, label: str) -> Any:
+    _, _, description, _ = field_info(path)
+    value = bool(config_value(bindings.runtime.config, path))
+    return bindings.bind(path, gui.add_checkbox(label, value, hint=description), bool)
+
+
+def _dropdown(
+    gui: viser.GuiApi, bindings: ConfigBindings, path: str, label: str, options: tuple[str, ...]
+) -> Any:
+    _, _, description, _ = field_info(path)
+    value = str(config_value(bindings.runtime.config, path))
+    handle = gui.add_dropdown(label, options, initial_value=value, hint=description)
+    return bindings.bind(path, handle, str)
+
+
+class PointbotGui:
+    """Builds the panel once; :meth:`update` refreshes the status and the event log."""
+
+    def __init__(self, server: viser.ViserServer, runtime: Runtime) -> None:
+        self.server = server
+        self.runtime = runtime
+        gui = server.gui
+        self.bindings = ConfigBindings(runtime)
+        b = self.bindings
+
+        with gui.add_folder("Status"):
+            self.status = gui.add_markdown("starting…")
+        with gui.add_folder("Detection"):
+            _dropdown(gui, b, "preset", "Preset", ("robust", "paper", "custom"))
+            self.tolerance = _slider(gui, b, "detection.tolerance_m", "Tolerance (m)", 0.01, 0.01)
+            self.hold = _slider(gui, b, "detection.hold_s", "Hold time (s)", 0.05, 0.0, 5.0)
+            _dropdown(
+                gui,
+                b,
+                "detection.ray_method",
+                "Ray",
+                ("shoulder-hand", "head-hand", "elbow-hand"),
+            )
+            _slider(gui, b, "detection.release_hysteresis_m", "Release margin (m)", 0.01)
+            _checkbox(gui, b, "detection.require_extension", "Arm stretched")
+            _slider(gui, b, "detection.min_extension", "Min extension", 0.01)
+            _checkbox(gui, b, "detection.check_spread", "Steady direction")
+            _slider(gui, b, "detection.max_spread_deg", "Max spread (°)", 0.5, 0.5, 45.0)
+            _checkbox(gui, b, "detection.reject_symmetric", "Reject both arms")
+            _checkbox(gui, b, "detection.require_tracked_arm", "Tracked arm only")
+            _checkbox(gui, b, "body.check_plausibility", "Reject noise skeletons")
+        with gui.add_folder("Filter", expand_by_default=False):
+            _checkbox(gui, b, "filter.enabled", "One Euro filter")
+            _slider(gui, b, "filter.min_cutoff_hz", "Min cutoff (Hz)", 0.1, 0.1, 10.0)
+            _slider(gui, b, "filter.beta", "Beta", 0.1, 0.0, 20.0)
+            _slider(gui, b, "filter.d_cutoff_hz", "Speed cutoff (Hz)", 0.1, 0.1, 10.0)
+        with gui.add_folder("Speed"):
+            _slider(gui, b, "speed.v_min", "V min (px/s)", 0.1, 0.0, 20.0)
+            _slider(gui, b, "speed.v_max", "V max (px/s)", 0.1, 0.0, 20.0)
+            _slider(gui, b, "speed.h_min_m", "H at V min (m)", 0.05, -1.5, 1.5)
+            _slider(gui, b, "speed.h_max_m", "H at V max (m)", 0.05, -1.5, 1.5)
+        with gui.add_folder("Robot"):
+            _dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
+            self.robot_status = gui.add_markdown("")
+            self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
+            self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
+            self.reset = gui.add_button("Reset", icon=viser.Icon.REFRESH)
+            self.pause.on_click(lambda _: self._set_paused(True))
+            self.resume.on_click(lambda _: self._set_paused(False))
+            self.reset.on_click(lambda _: runtime.reset_robot())
+        with gui.add_folder("Sensor", expand_by_default=False):
+            _slider(gui, b, "sensor.yaw_deg", "Yaw (°)", 5.0, -180.0, 180.0)
+        self._build_source_folder(gui)
+        with gui.add_folder("Recording", expand_by_default=False):
+            self.record = gui.add_button("Start recording", icon=viser.Icon.PLAYER_RECORD)
+            self.record_status = gui.add_markdown("not recording")
+            self.record.on_click(lambda _: self._toggle_recording())
+        with gui.add_folder("Events"):
+            self.log = gui.add_markdown("no events yet")
+        self._log_id = -1
+        self._last_status = 0.0
+        self._status_text = ""
+        self._robot_text = ""
+
+    # ---- source controls -----------------------------------------------------------------------
+
+    def _build_source_folder(self, gui: viser.GuiApi) -> None:
+        source = self.runtime.source
+        with gui.add_folder("Source"):
+            self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
+            if not callable(getattr(source, "control", None)):
+                return
+            auto = getattr(source, "sim", None) is not None
+            mode = gui.add_dropdown(
+                "Operator",
+                ("auto", "manual") if auto else ("manual",),
+                initial_value=getattr(source, "mode", "manual"),
+                hint="auto: the virtual operator guides the robot; manual: you point.",
+            )
+            heading = gui.add_slider(
+                "Heading (°)", min=0, max=355, step=5, initial_value=0,
+                hint="Map heading the synthetic person points at (0 = north, clockwise).",
+            )  # fmt: skip
+            arm = gui.add_dropdown("Arm", ("auto", "left", "right"), initial_value="auto")
+            speed_hand = gui.add_slider(
+                "Speed hand H (m)", min=-0.6, max=0.6, step=0.05, initial_value=0.0,
+                hint="The other hand's height minus the head's (equation 2).",
+            )  # fmt: skip
+            point = gui.add_button("Point", icon=viser.Icon.HAND_FINGER)
+            passer = gui.add_button("Add passer-by", icon=viser.Icon.WALK)
+            noise = gui.add_slider(
+                "Sensor noise", min=0.0, max=3.0, step=0.1,
+                initial_value=float(getattr(source, "noise_level", 1.0)),
+                hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
+            )  # fmt: skip
+            mode.on_update(lambda _: source.control("mode", mode.value))
+            heading.on_update(lambda _: source.control("heading", heading.value))
+            arm.on_update(lambda _: source.control("arm", arm.value))
+            speed_hand.on_update(lambda _: source.control("speed_hand", speed_hand.value))
+            noise.on_update(lambda _: source.control("noise", noise.value))
+
+            def do_point(_: Any) -> None:
+                source.control("point")
+                mode.value = "manual"
+
+            point.on_click(do_point)
+            passer.on_click(lambda _: source.control("passer_by"))
+            self.source_mode = mode
+
+    # ---- actions ---------------------------------------------------------------------------
+
+    def _set_paused(self, paused: bool) -> None:
+        self.runtime.set_robot_paused(paused)
+        self.pause.visible = not paused
+        self.resume.visible = paused
+
+    def _toggle_recording(self) -> None:
+        recordings = self.runtime.recordings
+        if recordings.status()["recording"]:
+            recordings.stop()
+            self.record.label = "Start recording"
+        else:
+            recordings.start()
+            self.record.label = "Stop recording"
+
+    # ---- per-frame refresh ---------------------------------------------------------------------
+
+    def update(self, snapshot: Snapshot, scene_stats: dict[str, Any]) -> None:
+        """Refreshes the text panels, at most 5 times a second (markdown is not free)."""
+        now = time.monotonic()
+        if now - self._last_status < 0.2:
+            return
+        self._last_status = now
+        rt = self.runtime
+        rec = snapshot.recognizer
+        gesture = rec.gesture
+        operator = rec.operator_id or "none"
+        if gesture is not None:
+            state = (
+                f"pointing {gesture['arm']} · **{gesture['compass']}** "
+                f"{gesture['heading_deg']:.0f}° · speed {gesture['speed']:.2f} px/s"
+            )
+        else:
+            op = next((b for b in rec.bodies if b.is_operator), None)
+            holding = next((b for b in rec.bodies if b.phase == "holding"), None)
+            if holding is not None:
+                state = f"{holding.id} holding {holding.hold_progress:.0%}"
+            else:
+                state = op.phase if op is not None else "idle"
+        people = len([b for b in rec.bodies if not b.stale])
+        noise = len([b for b in rec.bodies if b.rejected is not None and not b.stale])
+        text = (
+            f"**Operator** {operator} · **bodies** {people} ({noise} rejected)  \n"
+            f"**State** {state}  \n"
+            f"**Frame rate** {rt.stats.frame_rate_hz:.1f} Hz · **recognizer** "
+            f"{rt.stats.recognizer_ms:.2f} ms · **scene** "
+            f"{scene_stats.get('render_ms', 0):.1f} ms  \n"
+            f"t = {snapshot.t if snapshot.t is not None else 0:.1f} s · frames {rt.stats.frames}"
+            f" · input errors {rt.input_errors.as_dict()['total']}"
+        )
+        if text != self._status_text:
+            self.status.content = text
+            self._status_text = text
+
+        robot = snapshot.robot
+        if robot is not None:
+            m = robot["metrics"]
+            pose = robot["robot"]
+            cmd = robot.get("command")
+            command = f"{cmd['heading_deg']:.0f}° at {cmd['speed']:.2f} px/s" if cmd else "none"
+            mode = robot.get("controller_state", {}).get("mode", "")
+            done = "**goal reached** · " if robot.get("goal_reached") else ""
+            paused = "**paused** · " if robot.get("paused") else ""
+            rtext = (
+                f"{done}{paused}{robot['controller']} ({mode})  \n"
+                f"pose ({pose['x']:.1f}, {pose['y']:.1f}) px, {pose['heading_deg']:.0f}°, "
+                f"{pose['speed']:.2f} px/s  \ncommand {command}  \n"
+                f"time {m['elapsed_s']:.1f} s · gestures {m['gestures']} · wall hits "
+                f"{m['wall_hits']} · path {m['path_length']:.0f} px · avg {m['avg_speed']:.2f} px/s"
+            )
+            if rtext != self._robot_text:
+                self.robot_status.content = rtext
+                self._robot_text = rtext
+
+        if rt.bus.last_id != self._log_id:
+            self._log_id = rt.bus.last_id
+            lines = [_event_line(e) for e in reversed(rt.bus.latest(10))]
+            self.log.content = "  \n".join(lines) if lines else "no events yet"
+
+        status = rt.recordings.status()
+        rec_text = (
+            f"recording {status['path']} · {status['frames']} frames"
+            if status["recording"]
+            else "not recording"
+        )
+        if rec_text != self.record_status.content:
+            self.record_status.content = rec_text
+        source_status = rt.source.status()
+        detail = getattr(source_status, "detail", {}) or {}
+        info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
+        if detail:
+            shown = ", ".join(
+                f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
+                for k, v in list(detail.items())[:4]
+            )
+            info += f"  \n{shown}"
+        if info != self.source_info.content:
+            self.source_info.content = info
+
+
+def _event_line(event: dict[str, Any]) -> str:
+    kind = event.get("type", "?")
+    t = event.get("t")
+    when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
+    extra = ""
+    if kind.startswith("pointing_") and "heading_deg" in event:
+        extra = f" {event.get('body_id')} {event['compass']} {event['heading_deg']:.0f}°"
+        if kind == "pointing_ended":
+            extra += f" ({event.get('reason')})"
+    elif kind == "operator_changed":
+        extra = f" → {event.get('body_id')}"
+    elif kind == "config_changed":
+        extra = f" ({event.get('origin')})"
+    return f"`#{event['id']} {when}` {kind}{extra}"

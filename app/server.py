@@ -1,0 +1,223 @@
+"""The composition root: source → recognizer → robot, viewed by viser and served by FastAPI.
+
+Nothing here does work of its own; it builds the parts and starts and stops them in order::
+
+    server = start_server(PointbotConfig(), "synthetic")     # free ports by default
+    print(server.api_url, server.viser_url)
+    ...
+    server.stop()
+
+``pointbot serve`` calls :func:`start_server` with the CLI's ports; tests and benchmarks call it
+with ``port=0, viser_port=0`` (free ports) or use :func:`build_app` alone for an API without the
+3D view. viser runs its own server thread on its own port (it cannot be mounted in FastAPI) and
+silently moves to a free port, so the URLs printed are built from ``get_port()``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import socket
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import uvicorn
+from fastapi import FastAPI
+
+from app.api import create_api
+from app.config import PointbotConfig
+from app.demo_source import DemoSource, demo_restart_hook
+from app.device.source import open_source
+from app.runtime import FrameSource, Runtime
+from app.sim_link import SimulationLink
+
+log = logging.getLogger("pointbot.server")
+
+SERVE_SOURCES = ("synthetic", "replay", "ingest", "azure-kinect", "scenario", "live")
+
+
+def make_source(
+    name: str,
+    config: PointbotConfig,
+    robot: SimulationLink | None,
+    *,
+    file: str | Path | None = None,
+    realtime: bool = True,
+) -> FrameSource:
+    """A source by CLI name. ``synthetic`` is the demo: the virtual operator guides the robot."""
+    if name == "synthetic":
+        return DemoSource(config, robot.sim if robot is not None else None, realtime=realtime)
+    if name == "live":  # issue 3's interactive person, without the virtual operator
+        return open_source("synthetic", realtime=realtime)
+    if name == "replay":
+        if file is None:
+            raise ValueError("--source replay needs --file RECORDING (.jsonl or NTU .skeleton)")
+        return open_source("replay", path=file, realtime=realtime, loop=True)
+    if name == "ingest":
+        return open_source("ingest")
+    if name == "scenario":
+        return open_source("scenario", realtime=realtime, **({"scenario": file} if file else {}))
+    if name == "azure-kinect":
+        return open_source("azure-kinect")
+    raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SERVE_SOURCES)}")
+
+
+def build_app(
+    config: PointbotConfig | None = None,
+    source: FrameSource | str = "synthetic",
+    *,
+    robot: bool = True,
+    file: str | Path | None = None,
+    realtime: bool = True,
+    recordings_dir: str | Path = "recordings",
+) -> tuple[FastAPI, Runtime]:
+    """The FastAPI app and its (not yet started) runtime, for a source object or name."""
+    config = config or PointbotConfig()
+    link = SimulationLink(config) if robot else None
+    if isinstance(source, str):
+        name = source
+        source = make_source(name, config, link, file=file, realtime=realtime)
+    else:
+        name = getattr(source, "name", type(source).__name__)
+    runtime = Runtime(config, source, link, source_name=name, recordings_dir=recordings_dir)
+    if isinstance(source, DemoSource) and source.sim is not None:
+        runtime.add_frame_hook(demo_restart_hook(runtime, source))
+    return create_api(runtime), runtime
+
+
+@dataclass
+class RunningServer:
+    """Everything :func:`start_server` started; :meth:`stop` ends it all (idempotent)."""
+
+    api: FastAPI
+    runtime: Runtime
+    host: str
+    port: int
+    viser_port: int | None
+    viser: Any = None
+    scene: Any = None
+    _uvicorn: uvicorn.Server | None = None
+    _thread: threading.Thread | None = None
+    _stopped: bool = field(default=False)
+
+    @property
+    def api_url(self) -> str:
+        return f"http://{_url_host(self.host)}:{self.port}"
+
+    @property
+    def viser_url(self) -> str | None:
+        if self.viser_port is None:
+            return None
+        return f"http://{_url_host(self.host)}:{self.viser_port}"
+
+    @property
+    def ws_url(self) -> str:
+        return f"ws://{_url_host(self.host)}:{self.port}"
+
+    def stop(self, timeout: float = 2.0) -> None:
+        """Stops uvicorn, the scene, viser and the pipeline, each bounded, within ``timeout``."""
+        if self._stopped:
+            return
+        self._stopped = True
+        deadline = time.monotonic() + timeout
+        if self._uvicorn is not None:
+            self._uvicorn.should_exit = True
+        if self.scene is not None:
+            self.scene.stop(0.5)
+        self.runtime.stop(0.5)
+        self.runtime.recordings.stop()
+        if self.viser is not None:
+            stopper = threading.Thread(target=self.viser.stop, daemon=True)
+            stopper.start()
+            stopper.join(max(0.1, deadline - time.monotonic() - 0.3))
+        if self._thread is not None:
+            self._thread.join(max(0.1, deadline - time.monotonic()))
+            if self._thread.is_alive() and self._uvicorn is not None:
+                self._uvicorn.force_exit = True
+
+    def __enter__(self) -> RunningServer:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.stop()
+
+
+def start_server(
+    config: PointbotConfig | None = None,
+    source: FrameSource | str = "synthetic",
+    *,
+    host: str = "127.0.0.1",
+    port: int = 0,
+    viser_port: int | None = 0,
+    file: str | Path | None = None,
+    robot: bool = True,
+    realtime: bool = True,
+    recordings_dir: str | Path = "recordings",
+) -> RunningServer:
+    """Starts the pipeline, uvicorn (REST, WebSockets, landing page) and viser (3D view).
+
+    ``port=0`` / ``viser_port=0`` pick free ports; ``viser_port=None`` runs without the 3D view
+    (API-only benchmarks). Returns once both servers accept connections. Raises OSError when
+    ``port`` is taken (uvicorn does not move; viser does, and the real port is reported).
+    """
+    api, runtime = build_app(
+        config, source, robot=robot, file=file, realtime=realtime, recordings_dir=recordings_dir
+    )
+    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host, port))
+    except OSError:
+        sock.close()
+        raise
+    bound_port = sock.getsockname()[1]
+    running = RunningServer(api, runtime, host, bound_port, None)
+    try:
+        if viser_port is not None:
+            import viser
+
+            from app.scene.view import SceneView
+
+            running.viser = viser.ViserServer(host=host, port=viser_port, verbose=False)
+            running.viser_port = running.viser.get_port()
+            running.scene = SceneView(running.viser, runtime)
+            api.state.scene_stats = running.scene.stats
+        api.state.viser_url = running.viser_url
+        api.state.api_url = running.api_url
+        runtime.start()
+        if running.scene is not None:
+            running.scene.start()
+        server = uvicorn.Server(
+            uvicorn.Config(
+                api,
+                log_level="warning",
+                lifespan="off",
+                timeout_graceful_shutdown=1,
+                ws_max_size=8 * 1024 * 1024,
+            )
+        )
+        running._uvicorn = server
+        running._thread = threading.Thread(
+            target=server.run, kwargs={"sockets": [sock]}, name="pointbot-uvicorn", daemon=True
+        )
+        running._thread.start()
+        deadline = time.monotonic() + 10.0
+        while not server.started:
+            if not running._thread.is_alive() or time.monotonic() > deadline:
+                raise RuntimeError("uvicorn did not start")
+            time.sleep(0.01)
+    except BaseException:
+        running.stop()
+        with contextlib.suppress(OSError):
+            sock.close()
+        raise
+    return running
+
+
+def _url_host(host: str) -> str:
+    if host in ("0.0.0.0", "::", ""):
+        return "127.0.0.1" if host != "::" else "[::1]"
+    return f"[{host}]" if ":" in host else host
