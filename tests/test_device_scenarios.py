@@ -68,7 +68,7 @@ def test_with_the_sensor_model_every_gesture_is_still_caught(name: str) -> None:
 def test_everyday_actions_fool_the_paper_but_not_robust() -> None:
     scenario = make_scenario("everyday")
     assert len(scenario.negatives) == 7 and not scenario.truth
-    assert len(started_events(scenario, "paper")) >= 6
+    assert len(started_events(scenario, "paper")) == 7  # one per action
     assert started_events(scenario, "robust") == []
     noisy = make_scenario("everyday", noise=SensorNoise(), seed=5)
     assert started_events(noisy, "robust") == []

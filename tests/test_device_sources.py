@@ -251,3 +251,27 @@ def test_kinect2_bridge_conversion() -> None:
     with pytest.raises(ValueError, match="tracking state"):
         body_obj(1, [(0, 0, 0)] * 25, [3] * 25)
     assert list(body_json["joints"])[:4] == list(JOINT_NAMES[:4])
+
+
+def test_kinect2_bridge_script_explains_a_missing_sdk() -> None:
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("websockets")
+    repo = Path(__file__).resolve().parents[1]
+    try:
+        import pykinect2  # type: ignore[import-not-found]  # noqa: F401
+
+        pytest.skip("pykinect2 is installed here")
+    except ImportError:
+        pass
+    result = subprocess.run(
+        [sys.executable, str(repo / "examples" / "kinect2_bridge.py"), "--seconds", "0"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(repo)},
+        timeout=60,
+    )
+    assert result.returncode == 2
+    assert "pykinect2 is not available" in result.stderr
