@@ -221,8 +221,9 @@ class RobotConfig(_Section):
         1.5,
         gt=0.0,
         le=50.0,
-        description="Robot radius (map px). With the hallway's 5 px corridors this leaves 1 px "
-        "either side, which is what makes the paper's few-degree errors hit walls.",
+        description="Robot radius (map px). In the hallway's 6 px corridors this leaves 1.5 px "
+        "either side: enough for a 3.6° error over a short corridor, not over a long one, "
+        "which is what puts the open loop in the paper's regime of wall hits.",
     )
     turn_rate_deg_s: float = Field(
         360.0,
@@ -232,19 +233,20 @@ class RobotConfig(_Section):
         "current heading while it turns.",
     )
     turn_in_place_deg: float = Field(
-        20.0,
+        0.0,
         ge=0.0,
         le=180.0,
         description="Further than this (deg) from the commanded heading, the robot rotates in "
-        "place instead of driving its turning arc.",
+        "place instead of driving its turning arc (0: always turn first, then drive, so a robot "
+        "at a wall never sweeps into it while turning away).",
     )
     max_speed: float = Field(
         20.0, gt=0.0, le=1000.0, description="Commanded speeds are clipped to this (px/s)."
     )
     follow_updates: bool = Field(
-        True,
-        description="Steer by pointing_updated events while the arm is up; off: only the "
-        "recognised gesture's heading and speed (the paper's robot).",
+        False,
+        description="Also steer by pointing_updated events while the arm is up; off (the "
+        "paper's robot): each gesture's heading and speed as recognised.",
     )
     sensor_range: float = Field(
         80.0, gt=0.0, le=10000.0, description="Feedback: range of the simulated range rays (px)."
@@ -329,11 +331,12 @@ class RobotConfig(_Section):
         "corner (a person's anticipation is imperfect).",
     )
     virtual_speed_hand_m: float = Field(
-        0.1,
+        0.3,
         ge=-2.0,
         le=2.0,
         description="Virtual operator: the speed hand's height above the head (m), read "
-        "through equation 2 (0.1 m gives 2.75 px/s with the default speed range).",
+        "through equation 2 (0.3 m, about the highest a medium-sized body reaches, gives "
+        "3.25 px/s with the default speed range).",
     )
     virtual_lookahead: float = Field(
         10.0,

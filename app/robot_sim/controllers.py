@@ -26,7 +26,7 @@ from typing import Any, Literal, Protocol
 import numpy as np
 
 from app.config import RobotConfig
-from app.robot_sim.geometry import angle_diff, heading_vector
+from app.robot_sim.geometry import angle_diff, heading_vector, vector_heading
 from app.robot_sim.kinematics import Pose, turn_toward
 from app.robot_sim.sensing import Opening, RangeSensor
 
@@ -37,6 +37,12 @@ FeedbackMode = Literal["idle", "waiting", "turning", "driving"]
 ARRIVAL_EPS = 1e-6
 #: A ray longer than this many corridor widths counts as open space.
 OPEN_WIDTHS = 1.5
+#: The side rays fan out this much (deg) either side of the perpendicular to fit the wall.
+WALL_FAN_DEG = 20.0
+#: Three hits within this many corridor widths of one line count as one straight wall.
+COLLINEAR_WIDTHS = 0.01
+#: A fitted wall further off the axis than this (deg) is not the corridor's wall.
+MAX_AXIS_FIX_DEG = 25.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -227,15 +233,58 @@ class FeedbackController:
 
     # -- corridor following ----------------------------------------------------------------
 
+    def _wall_fit(
+        self, position: np.ndarray, headings: np.ndarray, ranges: np.ndarray, open_beyond: float
+    ) -> tuple[float, float] | None:
+        """A straight side wall from three rays: (its heading along the axis, its distance).
+
+        The three hit points must be collinear (a wall, not a corner or an opening); then the
+        wall's direction corrects the axis and its perpendicular distance gives the offset,
+        both exactly, even while the robot is still slightly skewed.
+        """
+        if (ranges > open_beyond).any():
+            return None
+        rad = np.radians(headings)
+        hits = position + np.stack([np.sin(rad), np.cos(rad)], axis=1) * ranges[:, None]
+        along = hits[2] - hits[0]
+        length = float(np.hypot(*along))
+        if length < 1e-9:
+            return None
+        along /= length
+        normal = np.array([-along[1], along[0]])
+        tolerance = COLLINEAR_WIDTHS * (self._width or 1.0)
+        if abs(float((hits[1] - hits[0]) @ normal)) > tolerance:
+            return None
+        heading = vector_heading(along)
+        assert self._axis is not None
+        if abs(angle_diff(heading, self._axis)) > 90.0:
+            heading = (heading + 180.0) % 360.0
+        if abs(angle_diff(heading, self._axis)) > MAX_AXIS_FIX_DEG:
+            return None
+        return heading, abs(float((position - hits[0]) @ normal))
+
     def _follow(self, pose: Pose, dt: float) -> Drive:
         assert self._axis is not None and self._width is not None and self._desired is not None
         cfg = self.config
-        axis, position = self._axis, pose.position
-        front, left, right = self.sensor.ranges(position, [axis, axis - 90.0, axis + 90.0])
+        position = pose.position
+        fan = np.array([-WALL_FAN_DEG, 0.0, WALL_FAN_DEG])
+        headings = np.concatenate([[self._axis], self._axis - 90.0 + fan, self._axis + 90.0 + fan])
+        ranges = self.sensor.ranges(position, headings)
         open_beyond = OPEN_WIDTHS * self._width
-        closed = {"left": left <= open_beyond, "right": right <= open_beyond}
-        if closed["left"] and closed["right"]:
-            self._width = float(left + right)
+        left_fit = self._wall_fit(position, headings[1:4], ranges[1:4], open_beyond)
+        right_fit = self._wall_fit(position, headings[4:7], ranges[4:7], open_beyond)
+        fits = [f for f in (left_fit, right_fit) if f is not None]
+        front = float(ranges[0])
+        if fits:  # align with the corridor's walls
+            rad = np.radians([f[0] for f in fits])
+            fitted = float(np.degrees(np.arctan2(np.sin(rad).sum(), np.cos(rad).sum())) % 360)
+            if abs(angle_diff(fitted, self._axis)) > 1e-6:
+                front = float(self.sensor.ranges(position, [fitted])[0])
+            self._axis = fitted
+        if left_fit is not None and right_fit is not None:
+            self._width = left_fit[1] + right_fit[1]
+        axis = self._axis
+        closed = {"left": ranges[2] <= open_beyond, "right": ranges[5] <= open_beyond}
         for side, is_closed in closed.items():
             if is_closed:
                 self._armed[side] = True
@@ -244,19 +293,19 @@ class FeedbackController:
                 if self._junction is None:
                     self._junction = position + heading_vector(axis) * self._width / 2.0
 
-        remaining = float(front) - self._width / 2.0
+        remaining = front - self._width / 2.0
         if self._junction is not None:
             remaining = min(remaining, float((self._junction - position) @ heading_vector(axis)))
         if remaining <= ARRIVAL_EPS:
             return self._at_junction(pose)
 
         # Offset right of the centre line (px): from both walls, or the one that is there.
-        if closed["left"] and closed["right"]:
-            offset = (left - right) / 2.0
-        elif closed["right"]:
-            offset = self._width / 2.0 - right
-        elif closed["left"]:
-            offset = left - self._width / 2.0
+        if left_fit is not None and right_fit is not None:
+            offset = (left_fit[1] - right_fit[1]) / 2.0
+        elif right_fit is not None:
+            offset = self._width / 2.0 - right_fit[1]
+        elif left_fit is not None:
+            offset = left_fit[1] - self._width / 2.0
         else:
             offset = 0.0
         correction = math.degrees(math.atan(cfg.centering_gain * offset))
@@ -269,13 +318,16 @@ class FeedbackController:
         along = math.cos(math.radians(angle_diff(actual, axis)))
         if along > 1e-3:
             speed = min(speed, remaining / (along * dt))
-        side_walls = [d for d, c in ((left, closed["left"]), (right, closed["right"])) if c]
+        side_walls = [f[1] for f in fits]
         if side_walls:
             clearance = min(side_walls) - cfg.radius
             if clearance < cfg.slow_clearance:
                 speed *= max(0.25, clearance / cfg.slow_clearance)
-        free = self.sensor.free_distance(position, actual, cfg.radius)
-        speed = max(0.0, min(speed, (free - cfg.min_gap) / dt))
+        # The safety shield: never drive further than the footprint is free. Skipped when no
+        # wall is within reach of this step at all (nearly always), which is exact too.
+        if self.sensor.nearest(position) <= cfg.radius + speed * dt + cfg.min_gap:
+            free = self.sensor.free_distance(position, actual, cfg.radius)
+            speed = max(0.0, min(speed, (free - cfg.min_gap) / dt))
         return Drive(heading, speed)
 
     def state(self) -> dict[str, Any]:

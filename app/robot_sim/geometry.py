@@ -79,6 +79,8 @@ def sweep_disk(
     length = float(np.hypot(*motion))
     if length < _EPS:
         return None
+    if distances_to_walls(start, walls).min() > radius + length:
+        return None  # nothing within reach this step: skip the exact solve
     a, b = walls[:, 0], walls[:, 1]
     ab = b - a
     seg_len = np.maximum(np.hypot(ab[:, 0], ab[:, 1]), _EPS)

@@ -26,7 +26,7 @@ from app.device.synthetic.body_model import forward_kinematics
 from app.device.synthetic.motions import PointingMotion
 from app.device.synthetic.operator import natural_arm
 from app.pipeline.skeleton import Body, Frame
-from app.robot_sim.geometry import vector_heading
+from app.robot_sim.geometry import sweep_disk, vector_heading
 from app.robot_sim.simulation import Simulation
 
 #: The synthetic gesture's raise time (s): the hand reaches the shoulder band about 0.6 s in.
@@ -161,7 +161,10 @@ class HallwayOperator:
                 else 0.6 * self._lookahead
             )
             self._last_recovery = position.copy()
-            target = hallway.point_ahead(position, max(self._lookahead, 1.0))
+            ahead = max(self._lookahead, 1.0)
+            if remaining > hallway.corridor_width / 2.0:
+                ahead = min(ahead, remaining)  # not past this corridor's corner yet
+            target = self._visible_target(position, ahead)
             heading = vector_heading(target - position)
             self._point(t, heading, "recover" if sim.wall_hits else "start")
             return
@@ -176,6 +179,21 @@ class HallwayOperator:
             self._signalled = corner
             heading = vector_heading(hallway.path[corner + 1] - hallway.path[corner])
             self._point(t, heading, "corner")
+
+    def _visible_target(self, position: np.ndarray, ahead: float) -> np.ndarray:
+        """The furthest centre-line point up to ``ahead`` that the robot could drive straight to.
+
+        A person does not point a robot that is stuck at a corner's inner edge through that
+        edge; they point at the part of the corridor it can actually reach.
+        """
+        hallway, radius = self.sim.map, self.robot.radius
+        target = hallway.point_ahead(position, ahead)
+        for distance in np.linspace(ahead, 0.5, 12):
+            target = hallway.point_ahead(position, float(distance))
+            motion = target - position
+            if sweep_disk(position, motion, radius, hallway.walls) is None:
+                return target
+        return target
 
     def _needs_gesture(self) -> bool:
         """The robot stands and will not move on its own: no command, or waiting to be told."""

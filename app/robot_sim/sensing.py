@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.robot_sim.geometry import cast_rays, heading_vector, sweep_disk
+from app.robot_sim.geometry import cast_rays, distances_to_walls, heading_vector, sweep_disk
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,6 +38,13 @@ class RangeSensor:
         headings = np.asarray(headings_deg, dtype=float)
         self.rays_cast += len(headings)
         return cast_rays(origin, headings, self._walls, self.max_range)
+
+    def nearest(self, origin: np.ndarray) -> float:
+        """Distance to the closest wall in any direction (a full scan's shortest beam)."""
+        self.rays_cast += 1
+        if self._walls.size == 0:
+            return self.max_range
+        return min(self.max_range, float(distances_to_walls(origin, self._walls).min()))
 
     def free_distance(self, origin: np.ndarray, heading_deg: float, radius: float) -> float:
         """How far a disk of ``radius`` at ``origin`` could drive along the heading (capped)."""
