@@ -15,6 +15,8 @@ from typing import Any
 BENCHMARKS: dict[str, str] = {
     "recognizer": "app.bench.recognizer:bench_recognizer",
     "replay": "app.bench.replay:bench_replay",
+    "ingest_latency": "app.bench.ingest:bench_ingest_latency",
+    "scene": "app.bench.scene:bench_scene",
     "memory": "app.bench.memory:bench_memory",
 }
 
