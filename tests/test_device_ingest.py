@@ -149,3 +149,13 @@ def test_connected_follows_recent_submissions() -> None:
     assert source.status().connected
     now[0] = 2.5
     assert not source.status().connected
+
+
+def test_oversized_body_is_refused_whole() -> None:
+    from app.device.ingest import MAX_BODY_FRAMES
+
+    body = "\n".join(json.dumps(frame_obj(k * 0.01)) for k in range(MAX_BODY_FRAMES + 5))
+    source = IngestSource()
+    report = source.submit_text(body)
+    assert report.accepted == 0 and "over the limit" in report.errors[0]
+    assert source.pending() == 0 and source.status().errors == 1

@@ -115,3 +115,14 @@ def test_scenario_source_loops_with_increasing_time() -> None:
     assert source.status().detail["passes"] >= 1
     finite = ScenarioSource("pointing", headings=(0.0,), realtime=False)
     assert len(list(iter_frames(finite))) == len(list(finite.scenario.frames()))
+
+
+@pytest.mark.parametrize("body", ["child", "small", "medium", "tall", "broad"])
+def test_every_body_size_points_exactly(body: str) -> None:
+    scenario = make_scenario("pointing", body=body, speed_heights=[0.0] * 7)
+    started = started_events(scenario, "robust")
+    assert len(started) == 7
+    for event, truth in zip(started, scenario.truth, strict=True):
+        # Robust filters the joints: at detection the arm's line has settled to 0.01°.
+        assert heading_error(event["heading_deg"], truth.heading_deg) < 0.01
+        assert event["speed"] == pytest.approx(2.5, abs=0.01)  # the hand at head height

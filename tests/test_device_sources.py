@@ -275,3 +275,21 @@ def test_kinect2_bridge_script_explains_a_missing_sdk() -> None:
     )
     assert result.returncode == 2
     assert "pykinect2 is not available" in result.stderr
+
+
+def test_live_everyday_action_fools_paper_but_not_robust() -> None:
+    for preset, expected in (("paper", 1), ("robust", 0)):
+        source = LiveSyntheticSource(realtime=False, noise=False)
+        source.perform_action("clapping", duration_s=4.0)
+        assert source.controls()["action"] == "clapping"
+        events = run(source, 5.0, Recognizer(preset_config(preset)))
+        assert sum(e["type"] == "pointing_started" for e in events) == expected
+        assert source.controls()["action"] is None
+        # Afterwards a real gesture works as usual.
+        source.set_heading(20.0)
+        source.trigger_gesture()
+        events = run(source, 4.0, Recognizer(preset_config(preset)))
+        started = [e for e in events if e["type"] == "pointing_started"]
+        assert len(started) == 1 and started[0]["heading_deg"] == pytest.approx(20.0, abs=1.0)
+    with pytest.raises(ValueError, match="unknown action"):
+        source.perform_action("juggling")

@@ -33,6 +33,9 @@ from app.pipeline.skeleton import Frame
 
 #: At most this many error messages are kept in an :class:`IngestReport`.
 MAX_REPORTED_ERRORS = 10
+#: A JSON Lines body with more frames than this is refused beyond them (10 s of 6 bodies at 30 Hz
+#: is 300 frames; this leaves room for batch uploads of a whole recording's minute).
+MAX_BODY_FRAMES = 10_000
 
 
 @dataclass(slots=True)
@@ -106,7 +109,12 @@ class IngestSource:
                 return report
         report = IngestReport()
         header = Header()
-        for line_no, line in enumerate(body.splitlines(), start=1):
+        lines = body.splitlines()
+        if len(lines) > MAX_BODY_FRAMES + 1:
+            message = f"body has {len(lines)} lines, over the limit of {MAX_BODY_FRAMES} frames"
+            self._count_error(message)
+            return IngestReport(rejected=len(lines), errors=[message])
+        for line_no, line in enumerate(lines, start=1):
             if not line.strip():
                 continue
             where = f"line {line_no}"

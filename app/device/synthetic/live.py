@@ -23,6 +23,8 @@ import numpy as np
 from app.device.source import Clock, PulledSource, Sleep
 from app.device.synthetic.body_model import BODY_PRESETS, Placement, Pose, Side, rest_hand_offset
 from app.device.synthetic.motions import (
+    ACTION_KINDS,
+    EverydayAction,
     Sway,
     Walk,
     minimum_jerk,
@@ -119,6 +121,7 @@ class LiveSyntheticSource(PulledSource):
         self._speed_height: float | None = 0.0
         self._pointing = False
         self._lower_at: float | None = None
+        self._action: tuple[EverydayAction, float] | None = None
         self._passers: dict[str, PasserBy] = {}
         self._passer_ids = itertools.count(1)
 
@@ -177,6 +180,20 @@ class LiveSyntheticSource(PulledSource):
             if self._pointing:
                 self._lower(self.t)
 
+    def perform_action(self, kind: str, duration_s: float = 6.0) -> None:
+        """An everyday action that is *not* pointing (clapping, reading, waving, ...), once.
+
+        For showing what the robust preset rejects; it ends any gesture in progress.
+        """
+        if kind not in ACTION_KINDS:
+            raise ValueError(f"unknown action {kind!r}; expected one of {', '.join(ACTION_KINDS)}")
+        if not 0 < duration_s <= 60:
+            raise ValueError(f"duration must be in (0, 60] s, got {duration_s}")
+        with self._lock:
+            self._pointing = False
+            self._lower_at = None
+            self._action = (EverydayAction(kind, duration_s), self.t)  # type: ignore[arg-type]
+
     def set_noise(self, enabled: bool) -> None:
         """Switches the Kinect sensor model on or off."""
         with self._lock:
@@ -217,6 +234,7 @@ class LiveSyntheticSource(PulledSource):
                 "pointing": self._pointing,
                 "noise": self._noise,
                 "passers_by": list(self._passers),
+                "action": self._action[0].kind if self._action else None,
                 "t": self.t,
             }
 
@@ -234,6 +252,12 @@ class LiveSyntheticSource(PulledSource):
         return offset
 
     def _raise(self, t: float) -> None:
+        if self._action is not None:  # a gesture interrupts an everyday action
+            self._action = None
+            for side, track in self._arms.items():
+                rest = rest_hand_offset(self.operator.shape, self.operator.placement, side)
+                track.start = track.end = rest
+                track.duration_s = 0.0
         self._pointing = True
         self._arms[self._arm].move(t, self._point_target(), self.raise_s)
         self._arms[other_side(self._arm)].move(
@@ -254,7 +278,7 @@ class LiveSyntheticSource(PulledSource):
                 self._k += 1
                 if self._lower_at is not None and t >= self._lower_at:
                     self._lower(t)
-                pose = Pose(
+                pose = self._action_pose(t) or Pose(
                     left_hand=self._arms["left"].at(t), right_hand=self._arms["right"].at(t)
                 )
                 bodies = [self.operator.body(_Fixed(pose), 0.0, t)]
@@ -269,6 +293,20 @@ class LiveSyntheticSource(PulledSource):
                 if noisy is not None:
                     return noisy
                 self._dropped += 1
+
+    def _action_pose(self, t: float) -> Pose | None:
+        """The running everyday action's pose; when it ends the arms rest where they hang."""
+        if self._action is None:
+            return None
+        action, start = self._action
+        if t - start >= action.duration_s:
+            self._action = None
+            for side, track in self._arms.items():
+                rest = rest_hand_offset(self.operator.shape, self.operator.placement, side)
+                track.start = track.end = rest
+                track.duration_s = 0.0
+            return None
+        return action.pose(t - start, self.operator.shape, self.operator.placement)
 
     def _detail(self) -> dict[str, Any]:
         return self.controls()
