@@ -10,7 +10,9 @@ The server, ``pointbot record`` and the tests treat every source alike::
 
 or simply ``for frame in iter_frames(source): ...``. ``read`` raises :class:`EndOfStream` once a
 finite source (a replay without looping, a scenario) has delivered its last frame; live sources
-never end. Real-time pacing (30 Hz synthetic, replay at recorded speed) happens inside ``read``,
+never end. A replay whose file is corrupt halfway raises that ``FrameFormatError`` from ``read``
+once (also recorded in ``status()``), then ``EndOfStream``. One consumer thread calls ``read``.
+Real-time pacing (30 Hz synthetic, replay at recorded speed) happens inside ``read``,
 driven by an injectable clock so tests never depend on the wall clock.
 
 Sources by name (:data:`SOURCE_NAMES`): ``synthetic`` (live, interactive), ``scenario`` (a
