@@ -176,3 +176,15 @@ def test_send_refuses_bad_urls(recording: Path) -> None:
     assert result.exit_code == 2 and "--url must start with" in result.output
     result = runner.invoke(app, ["send", str(recording), "--url", "http://127.0.0.1:9", "--fast"])
     assert result.exit_code == 2 and "error" in result.output
+
+
+def test_record_from_a_missing_azure_kinect_fails_clearly(tmp_path: Path) -> None:
+    import importlib.util
+
+    if importlib.util.find_spec("pykinect_azure") is not None:
+        pytest.skip("pykinect_azure is installed here")
+    out = tmp_path / "az.jsonl"
+    result = runner.invoke(app, ["record", "--source", "azure-kinect", "--out", str(out)])
+    assert result.exit_code == 2
+    assert "pip install 'pointbot[azure]'" in result.output
+    assert not out.exists()

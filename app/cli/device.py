@@ -21,6 +21,7 @@ from urllib.parse import urlparse
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
@@ -79,7 +80,7 @@ def record(
     try:
         src = open_source_spec(source, **options)
     except (ValueError, OSError) as error:
-        err.print(f"[red]error:[/red] {error}", highlight=False)
+        err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
         raise typer.Exit(2) from None
     first_t: float | None = None
     written = 0
@@ -94,8 +95,7 @@ def record(
                 if frame is None:
                     status = src.status()
                     if not status.connected and status.last_error and name == "azure-kinect":
-                        err.print(f"[red]error:[/red] {status.last_error}", highlight=False)
-                        raise typer.Exit(2)
+                        raise OSError(status.last_error)
                     continue
                 first_t = frame.t if first_t is None else first_t
                 if seconds is not None and frame.t - first_t >= seconds:
@@ -107,7 +107,9 @@ def record(
     except KeyboardInterrupt:
         err.print("interrupted; the recording is complete up to the last frame")
     except (FrameFormatError, OSError) as error:
-        err.print(f"[red]error:[/red] {error}", highlight=False)
+        err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
+        if written == 0:
+            out.unlink(missing_ok=True)  # nothing recorded: leave no empty file behind
         raise typer.Exit(2) from None
     finally:
         src.stop()
@@ -135,7 +137,7 @@ def convert(
     for path in inputs:
         target = out or (out_dir or path.parent) / (path.stem + ".jsonl")
         if target.resolve() == path.resolve():
-            err.print(f"[red]error:[/red] {path}: output would overwrite the input")
+            err.print(f"[red]error:[/red] {escape(str(path))}: output would overwrite the input")
             failed = True
             continue
         try:
@@ -143,7 +145,7 @@ def convert(
                 for frame in read_recording(path, fmt, on_warning=_warn):
                     recorder.write(frame)
         except (FrameFormatError, OSError, ValueError) as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False)
+            err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
             target.unlink(missing_ok=True)
             failed = True
             continue
@@ -153,7 +155,7 @@ def convert(
 
 
 def _warn(message: str) -> None:
-    err.print(f"[yellow]warning:[/yellow] {message}", highlight=False)
+    err.print(f"[yellow]warning:[/yellow] {escape(message)}", highlight=False)
 
 
 def endpoint(url: str) -> tuple[str, str]:
@@ -244,7 +246,7 @@ def send(
     except KeyboardInterrupt:
         err.print("interrupted")
     except (FrameFormatError, OSError, ValueError) as error:
-        err.print(f"[red]error:[/red] {error}", highlight=False)
+        err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
         raise typer.Exit(2) from None
     err.print(f"sent {sent} frames to {full_url}" + (f", {rejected} rejected" if rejected else ""))
     if rejected:
