@@ -56,7 +56,7 @@ class DetectionConfig(_Section):
         "the body (rejects clapping, reading, carrying).",
     )
     min_extension: float = Field(
-        0.85,
+        0.9,
         ge=0.0,
         le=1.0,
         description="Robust: shoulder→hand distance over the arm's length "
@@ -103,8 +103,8 @@ class DetectionConfig(_Section):
     )
     require_tracked_arm: bool = Field(
         True,
-        description="Robust: the pointing arm's joints must be tracked, not inferred, "
-        "when the gesture starts.",
+        description="Robust: the gesture starts only on a frame where the pointing arm's "
+        "joints are tracked, not inferred (inferred frames during the hold do not break it).",
     )
     tracking_grace_s: float = Field(
         0.2,
@@ -157,7 +157,7 @@ class FilterConfig(_Section):
         description="Cutoff (Hz) when a joint is still: lower is smoother but lags more.",
     )
     beta: float = Field(
-        2.0,
+        10.0,
         ge=0.0,
         le=100.0,
         description="How fast the cutoff rises with joint speed (1/m): "

@@ -21,7 +21,7 @@ def _alpha(cutoff_hz: np.ndarray | float, dt: float) -> np.ndarray | float:
 class OneEuroFilter:
     """Filters ``(N, 3)`` joint arrays sampled at increasing times; NaN joints reset their state."""
 
-    def __init__(self, min_cutoff_hz: float = 1.5, beta: float = 2.0, d_cutoff_hz: float = 1.0):
+    def __init__(self, min_cutoff_hz: float = 1.5, beta: float = 10.0, d_cutoff_hz: float = 1.0):
         self.min_cutoff_hz = min_cutoff_hz
         self.beta = beta
         self.d_cutoff_hz = d_cutoff_hz

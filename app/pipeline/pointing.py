@@ -236,7 +236,10 @@ class PointingDetector:
                 hold.sum_z += direction[1]
                 if det.check_spread and self._spread_deg(hold, direction) > det.max_spread_deg:
                     hold.start(t, direction)
-            if t - hold.hold_since >= det.hold_s - _TIME_EPSILON_S:
+            # An inferred frame does not break the hold (Kinect flags joints inferred for a few
+            # frames now and then), but the gesture only starts on a frame the arm is tracked.
+            confirmed = reading.tracked or not det.require_tracked_arm
+            if confirmed and t - hold.hold_since >= det.hold_s - _TIME_EPSILON_S:
                 completed.append(reading)
         if not completed:
             holding = any(h.hold_since is not None for h in self.holds.values())
@@ -308,8 +311,6 @@ class PointingDetector:
     ) -> bool:
         det = config.detection
         if reading.direction is None:
-            return False
-        if det.require_tracked_arm and not reading.tracked:
             return False
         if det.require_extension and (
             reading.extension < det.min_extension or reading.reach < det.min_reach_m
