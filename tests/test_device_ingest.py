@@ -159,3 +159,13 @@ def test_oversized_body_is_refused_whole() -> None:
     report = source.submit_text(body)
     assert report.accepted == 0 and "over the limit" in report.errors[0]
     assert source.pending() == 0 and source.status().errors == 1
+
+
+def test_reads_after_stop_return_none_until_restarted() -> None:
+    source = IngestSource()
+    source.submit_obj(frame_obj(1.0))
+    source.stop()
+    assert source.read(0) is None and source.pending() == 1
+    source.start()
+    frame = source.read(0)
+    assert frame is not None and frame.t == 1.0

@@ -141,6 +141,8 @@ class AzureKinectSource:
 
     def read(self, timeout: float | None = None) -> Frame | None:
         """The next body frame, or None (also when the sensor is unavailable: see status)."""
+        if self._stopped.is_set():
+            return None
         if not self._running:
             self.start()
         if not self._connected:

@@ -65,6 +65,7 @@ class IngestSource:
         self._queue: deque[Frame] = deque()
         self._cond = threading.Condition()
         self._running = False
+        self._stopped = False
         self._last_t = -math.inf
         self._last_submit: float | None = None
         self._rate = RateMeter()
@@ -166,20 +167,24 @@ class IngestSource:
     def start(self) -> None:
         with self._cond:
             self._running = True
+            self._stopped = False
 
     def stop(self) -> None:
+        """Wakes a blocked reader; reads return None until :meth:`start` (producers still queue)."""
         with self._cond:
             self._running = False
+            self._stopped = True
             self._cond.notify_all()
 
     def read(self, timeout: float | None = None) -> Frame | None:
         """The oldest queued frame, waiting up to ``timeout``; None if none came or stopped."""
         with self._cond:
-            if not self._running:
-                self._running = True
+            if self._stopped:
+                return None
+            self._running = True
             if not self._queue:
-                self._cond.wait_for(lambda: self._queue or not self._running, timeout)
-            if not self._queue:
+                self._cond.wait_for(lambda: self._queue or self._stopped, timeout)
+            if not self._queue or self._stopped:
                 return None
             frame = self._queue.popleft()
             self._frames += 1
