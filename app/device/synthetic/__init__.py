@@ -9,6 +9,7 @@
 """
 
 from app.device.synthetic.body_model import BODY_PRESETS, BodyShape, Placement, Pose
+from app.device.synthetic.live import LiveSyntheticSource
 from app.device.synthetic.motions import (
     ACTION_KINDS,
     EverydayAction,
@@ -26,20 +27,25 @@ from app.device.synthetic.operator import (
     natural_arm,
 )
 from app.device.synthetic.person import Actor, Segment, SyntheticPerson
+from app.device.synthetic.scenarios import SCENARIOS, Scenario, ScenarioSource, make_scenario
 from app.device.synthetic.sensor_model import SensorModel, SensorNoise
 
 __all__ = [
     "ACTION_KINDS",
     "BODY_PRESETS",
+    "SCENARIOS",
     "Actor",
     "BodyShape",
     "EverydayAction",
     "GestureTruth",
     "Idle",
+    "LiveSyntheticSource",
     "Placement",
     "PointingMotion",
     "Pose",
     "RenderedGesture",
+    "Scenario",
+    "ScenarioSource",
     "Segment",
     "SensorModel",
     "SensorNoise",
@@ -48,6 +54,7 @@ __all__ = [
     "VirtualOperator",
     "Walk",
     "gesture_truth",
+    "make_scenario",
     "minimum_jerk",
     "natural_arm",
 ]
