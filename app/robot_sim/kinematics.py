@@ -58,24 +58,29 @@ def move(
     walls: np.ndarray,
     radius: float,
     turn_rate_deg_s: float,
-    turn_in_place_deg: float = 180.0,
+    turn_in_place_deg: float = 0.0,
 ) -> MoveResult:
     """Advances the robot by ``dt`` toward ``heading_deg`` at ``speed``, stopping at a wall.
 
     While the heading is more than ``turn_in_place_deg`` off, the robot only rotates: a robot
     that drove its turning arc would sweep into the wall it just stopped at.
     """
+    turn = abs(angle_diff(heading_deg, pose.heading_deg))
     heading = turn_toward(pose.heading_deg, heading_deg, turn_rate_deg_s * dt)
     speed = max(0.0, float(speed))
+    drive_s = dt
     if abs(angle_diff(heading_deg, heading)) > turn_in_place_deg:
         speed = 0.0
-    motion = heading_vector(heading) * speed * dt
+    elif turn > turn_in_place_deg:
+        # The turn in place ended during this step: drive only for the rest of it.
+        drive_s = max(0.0, dt - (turn - turn_in_place_deg) / turn_rate_deg_s)
+    motion = heading_vector(heading) * speed * drive_s
     start = pose.position
     contact = sweep_disk(start, motion, radius, walls)
+    length = speed * drive_s
     if contact is None:
         end = start + motion
-        return MoveResult(Pose(float(end[0]), float(end[1]), heading, speed), speed * dt, None)
-    length = speed * dt
+        return MoveResult(Pose(float(end[0]), float(end[1]), heading, speed), length, None)
     fraction = max(0.0, contact.fraction - CONTACT_BACKOFF / length) if length > 0 else 0.0
     end = start + motion * fraction
     stopped = replace(pose, x=float(end[0]), y=float(end[1]), heading_deg=heading, speed=0.0)

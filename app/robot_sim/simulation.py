@@ -73,9 +73,10 @@ class Simulation:
         return self._config
 
     def set_config(self, config: RobotConfig | PointbotConfig) -> None:
-        """Applies new tunables; switching the controller restarts it (the robot stops)."""
+        """Applies new tunables; ``config.controller`` now decides the controller (a different
+        one than running restarts it, so the robot stops until the next command)."""
         new = _robot_config(config)
-        switch = new.controller != self._config.controller
+        switch = new.controller != self._controller_name
         self._config = new
         self.sensor.max_range = new.sensor_range
         if switch:
