@@ -70,6 +70,18 @@ def test_ideal_person_on_a_perfect_sensor_is_measured_exactly(direction: str) ->
     assert -1e-9 <= robust.latency_s <= 1.0 / FPS + 1e-9
 
 
+def test_ideal_detection_follows_the_delivered_timestamps() -> None:
+    """With sensor noise the paper preset (no filter) fires on the ideal frame unless joint
+    bias and jitter move the hand across the band's edge a frame or two early or late."""
+    specs = trial_specs(3, seed=2)
+    latencies = [
+        score_trial(render_trial(s), preset_config("paper")).latency_s * FPS for s in specs
+    ]
+    assert all(abs(v) < 3.5 for v in latencies)
+    assert abs(np.mean(latencies)) < 0.5
+    assert sum(abs(v) < 1e-6 for v in latencies) >= len(latencies) * 0.6
+
+
 def test_aim_error_shows_in_error_but_not_in_recognizer_error() -> None:
     variation = PoseVariation.none()
     spec = trial_specs(1, seed=0, variation=variation)[2]  # W
@@ -122,8 +134,8 @@ def test_summary_has_the_issue_json_shape_and_exact_figures() -> None:
     targets = summary["targets"]
     assert targets["paper_mean_error_deg"] == PAPER_OVERALL_MEAN_DEG
     assert targets["mean_error_below_paper"] is True
-    assert targets["detection_limit_s"] == pytest.approx(1.0 + 1 / 30, abs=1e-4)
-    assert targets["detection_within_limit"] is False
+    assert targets["latency_limit_s"] == pytest.approx(1 / 30, abs=1e-4)
+    assert targets["latency_within_limit"] is True  # every latency was 0 here
 
 
 def test_summary_of_only_misses_is_null_not_nan() -> None:

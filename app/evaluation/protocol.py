@@ -16,8 +16,11 @@ What is measured per trial, from the first ``pointing_started`` of the gesture:
 - **detection time**: the event's time minus the moment the hand really entered the shoulder
   band (continuous ground truth), i.e. the hold time plus everything the sensor's frame rate and
   the recognizer add;
-- **latency**: the event's time minus the first frame at which an ideal recognizer, holding
-  exactly ``hold_s`` from the first frame inside the band, could have fired.
+- **latency**: the event's time minus the time of the first delivered frame at which an ideal
+  recognizer could have fired: one that sees the true joints, starts its hold at the first
+  delivered frame inside the band and fires at the first delivered frame ``hold_s`` later (on
+  the sensor's own, jittered timestamps). This is what the recognizer itself adds to the hold;
+  the issue's target is at most one frame.
 
 A trial without a ``pointing_started`` is a miss; misses are counted, not averaged in.
 """
@@ -114,6 +117,25 @@ def render_trial(spec: TrialSpec, noise: SensorNoise | None = None) -> RenderedT
     return RenderedTrial(spec, frames + gesture.frames, gesture.truth)
 
 
+def ideal_detection_t(trial: RenderedTrial, hold_s: float) -> float:
+    """When an ideal recognizer fires on this trial's delivered frames (see the module doc).
+
+    Frames are delivered on the grid ``k / FPS`` with timestamp jitter and the odd dropped frame;
+    the ground truth says which grid times have the hand inside the band.
+    """
+    truth = trial.truth
+    first_inside: float | None = None
+    for frame in trial.frames:
+        grid_t = round(frame.t * FPS) / FPS
+        if first_inside is None:
+            if grid_t >= truth.t_band_enter_frame - 1e-6 and grid_t < truth.t_lower:
+                first_inside = frame.t
+            continue
+        if frame.t - first_inside >= hold_s - 1e-6:
+            return frame.t
+    return math.nan
+
+
 def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
     """Replays one trial through a fresh recognizer; scores its first pointing_started."""
     recognizer = Recognizer(config)
@@ -122,7 +144,7 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
         for event in recognizer.process(frame):
             if event["type"] != "pointing_started" or event["t"] < truth.t_start:
                 continue
-            ideal_t = truth.expected_detection_t(config.detection.hold_s, FPS)
+            ideal_t = ideal_detection_t(trial, config.detection.hold_s)
             return TrialResult(
                 direction=spec.direction,
                 index=spec.index,

@@ -69,8 +69,9 @@ def target_lines(summary: dict[str, Any]) -> list[str]:
     return [
         f"mean error {_f(overall['mean_error_deg'])}° < paper {targets['paper_mean_error_deg']}°:"
         f" {ok[targets['mean_error_below_paper']]}",
-        f"mean detection {_f(overall['mean_detection_s'], 3)} s ≤ hold + 1 frame "
-        f"({targets['detection_limit_s']:.3f} s): {ok[targets['detection_within_limit']]}",
+        f"mean recognizer latency beyond the hold {_f(overall['mean_latency_s'], 4)} s ≤ one "
+        f"frame ({targets['latency_limit_s']:.4f} s): {ok[targets['latency_within_limit']]} "
+        f"(detection time from band entry {_f(overall['mean_detection_s'], 3)} s)",
     ]
 
 

@@ -57,7 +57,13 @@ def group_figures(results: Sequence[TrialResult]) -> dict[str, Any]:
 
 
 def summarize(results: Sequence[TrialResult], hold_s: float, fps: float = 30.0) -> dict[str, Any]:
-    """``{"directions": {name: figures}, "overall": figures, "targets": {...}}``."""
+    """``{"directions": {name: figures}, "overall": figures, "targets": {...}}``.
+
+    The detection target is the issue's "hold time plus at most one frame of latency from the
+    recognizer": the mean latency beyond an ideal recognizer on the same frames (see
+    :mod:`app.evaluation.protocol`) at most one frame period. ``mean_detection_s`` (from the
+    hand's true band entry) adds the sensor's sampling to that: on average half a frame.
+    """
     directions = {
         name: group_figures([r for r in results if r.direction == name])
         for name in DIRECTIONS
@@ -65,8 +71,7 @@ def summarize(results: Sequence[TrialResult], hold_s: float, fps: float = 30.0) 
     }
     overall = group_figures(results)
     mean_error = overall["mean_error_deg"]
-    mean_detection = overall["mean_detection_s"]
-    detection_limit = hold_s + 1.0 / fps
+    mean_latency = overall["mean_latency_s"]
     return {
         "directions": directions,
         "overall": overall,
@@ -74,8 +79,8 @@ def summarize(results: Sequence[TrialResult], hold_s: float, fps: float = 30.0) 
             "paper_mean_error_deg": PAPER_OVERALL_MEAN_DEG,
             "mean_error_below_paper": mean_error is not None
             and mean_error < PAPER_OVERALL_MEAN_DEG,
-            "detection_limit_s": round(detection_limit, 4),
-            "detection_within_limit": mean_detection is not None
-            and mean_detection <= detection_limit,
+            "hold_s": hold_s,
+            "latency_limit_s": round(1.0 / fps, 4),
+            "latency_within_limit": mean_latency is not None and mean_latency <= 1.0 / fps + 1e-9,
         },
     }
