@@ -163,3 +163,26 @@ def test_set_config_switches_controller_and_accepts_a_full_config(sim: Simulatio
     assert sim.state()["controller"] == "feedback"
     full = Simulation(load_map("hallway"), PointbotConfig())
     assert full.config.controller == "feedback"
+
+
+@pytest.mark.parametrize("controller", ["open-loop", "feedback"])
+def test_zero_step_applies_events_without_moving(controller: str) -> None:
+    sim = Simulation(load_map("hallway"), RobotConfig(), controller=controller)
+    assert sim.step(0.0, [pointing("pointing_started", 90.0, 3.0)]) == []
+    assert (sim.pose.x, sim.t, sim.gestures) == (5.0, 0.0, 1)
+    sim.step(1.0)
+    assert sim.pose.x == pytest.approx(8.0)
+
+
+def test_trail_is_capped_for_long_sessions(sim: Simulation) -> None:
+    from app.robot_sim.simulation import TRAIL_MAX_POINTS
+
+    # Back and forth along the first corridor, 0.5 px a step: a trail point every driving step.
+    for k in range(8000):
+        if k % 30 == 0:
+            sim.command(90.0 if (k // 30) % 2 == 0 else 270.0, 10.0)
+        sim.step(0.05)
+    assert sim.wall_hits == 0 and sim.distance > TRAIL_MAX_POINTS * 0.5  # > 4000 points made
+    trail = sim.state()["trail"]
+    assert len(trail) == TRAIL_MAX_POINTS
+    assert trail[-1] == [sim.pose.x, sim.pose.y]

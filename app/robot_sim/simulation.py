@@ -30,6 +30,7 @@ stopped at a junction and wants a gesture).
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import Any
 
 import numpy as np
@@ -44,6 +45,8 @@ Notice = dict[str, Any]
 
 #: The trail records a point whenever the robot has moved this far (px) since the last one.
 TRAIL_SPACING = 0.25
+#: The trail keeps the latest this many points, so a live session's snapshots stay small.
+TRAIL_MAX_POINTS = 4000
 #: A contact counts as a new wall hit only after the robot has moved this far (px) in one step.
 REHIT_DISTANCE = 0.05
 
@@ -99,7 +102,9 @@ class Simulation:
         self.goal_reached = False
         self.completion_time: float | None = None
         self.hits: list[Notice] = []
-        self.trail: list[tuple[float, float]] = [(self.pose.x, self.pose.y)]
+        self.trail: deque[tuple[float, float]] = deque(
+            [(self.pose.x, self.pose.y)], maxlen=TRAIL_MAX_POINTS
+        )
         self._command: Command | None = None
         self._in_contact = False
 
@@ -153,8 +158,8 @@ class Simulation:
             raise ValueError(f"dt must be a finite number >= 0, got {dt}")
         if events:
             self.apply_events(events)
-        if self.goal_reached:
-            return []
+        if self.goal_reached or dt == 0.0:
+            return []  # a zero step only applies the events
         self.t += dt
         notices: list[Notice] = []
         was_waiting = getattr(self.controller, "mode", None) == "waiting"
