@@ -20,18 +20,23 @@ def _f(value: float | None, digits: int = 2) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
+def _frames(seconds: float | None, fps: float = 30.0) -> str:
+    return "–" if seconds is None else f"{seconds * fps:.2f}"
+
+
 def accuracy_table(summary: dict[str, Any]) -> Table:
     """Per direction: pointbot's error and detection figures, then the paper's (Table 1)."""
     config = summary.get("config", {})
     table = Table(
         title=f"pointbot eval accuracy: preset {config.get('preset')}, ray {config.get('method')}",
         caption="recog°: error against where the arm really pointed; detect s: from the hand "
-        "entering the band. ¹ the paper's Table 2 detection time (a different definition). "
+        "entering the band; lat. fr: frames beyond an ideal recognizer. ¹ the paper's Table 2 "
+        "detection time (a different definition). "
         f"² sd {PAPER_OVERALL_SD_DEG:.2f}.",
         title_justify="left",
     )
-    for name in ("dir", "found", "mean°", "median°", "sd°", "recog°", "detect s", "paper mean°",
-                 "paper med°"):  # fmt: skip
+    for name in ("dir", "found", "mean°", "median°", "sd°", "recog°", "detect s", "lat. fr",
+                 "paper mean°", "paper med°"):  # fmt: skip
         table.add_column(name, justify="left" if name == "dir" else "right")
     for direction, fig in summary["directions"].items():
         table.add_row(
@@ -42,6 +47,7 @@ def accuracy_table(summary: dict[str, Any]) -> Table:
             _f(fig["std_error_deg"]),
             _f(fig["mean_recognizer_error_deg"]),
             _f(fig["mean_detection_s"], 3),
+            _frames(fig["mean_latency_s"]),
             _f(PAPER_MEAN_ERROR_DEG.get(direction)),
             _f(PAPER_MEDIAN_ERROR_DEG.get(direction)),
         )
@@ -55,6 +61,7 @@ def accuracy_table(summary: dict[str, Any]) -> Table:
         _f(overall["std_error_deg"]),
         _f(overall["mean_recognizer_error_deg"]),
         _f(overall["mean_detection_s"], 3),
+        _frames(overall["mean_latency_s"]),
         f"{PAPER_OVERALL_MEAN_DEG:.2f}²",
         f"{PAPER_MEAN_DETECTION_S:.2f} s¹",
     )
