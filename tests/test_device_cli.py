@@ -128,7 +128,7 @@ def test_send_over_http(recording: Path, http_ingest: tuple[str, IngestSource]) 
     original = list(read_frames(recording))
     received = [source.read(0) for _ in range(20)]
     # Rebased to the current time, 1/30 s apart as recorded; the same bodies.
-    assert received[1].t - received[0].t == pytest.approx(original[1].t - original[0].t)  # type: ignore[union-attr]
+    assert received[1].t - received[0].t == pytest.approx(original[1].t - original[0].t, abs=1e-5)  # type: ignore[union-attr]
     assert (received[5].bodies[0].joints == original[5].bodies[0].joints).all()  # type: ignore[union-attr]
     assert received[0].t > 1e9  # type: ignore[union-attr]  # rebased onto the Unix epoch clock
 

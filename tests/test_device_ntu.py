@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.device.jitter import measure_jitter
+from app.device.jitter import ma1_from_d2_lag1, measure_jitter
 from app.device.ntu import read_ntu
-from app.device.synthetic.sensor_model import MEASURED_JITTER_M
+from app.device.synthetic.sensor_model import MEASURED_JITTER_M, MEASURED_JITTER_SMOOTHING
 from app.frame_format import FrameFormatError
 from app.pipeline.skeleton import Joint
 
@@ -64,6 +64,10 @@ def test_ntu_jitter_matches_the_sensor_model_defaults(ntu_files: list[Path]) -> 
     for group, sigma in MEASURED_JITTER_M.items():
         assert report.sigma_m[group] == pytest.approx(sigma, rel=0.05, abs=2e-5), group
     assert report.sigma_m["torso"] < report.sigma_m["hands"] < report.sigma_m["fingers"]
+    for group, a in MEASURED_JITTER_SMOOTHING.items():
+        assert ma1_from_d2_lag1(report.d2_lag1[group]) == pytest.approx(a, abs=0.01), group
+    # Not white noise: the SDK smooths (white would be -2/3), even for the still torso.
+    assert all(-0.62 < r < -0.40 for r in report.d2_lag1.values())
 
 
 def write(tmp_path: Path, text: str) -> Path:

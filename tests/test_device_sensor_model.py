@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.device.jitter import JOINT_GROUPS, measure_jitter
+from app.device.jitter import (
+    JOINT_GROUPS,
+    WHITE_D2_LAG1,
+    ma1_d2_lag1,
+    ma1_from_d2_lag1,
+    measure_jitter,
+)
 from app.device.synthetic import SensorModel, SensorNoise, SyntheticPerson
 from app.device.synthetic.person import frame_times
 from app.pipeline.skeleton import INFERRED, Frame
@@ -29,6 +35,22 @@ def test_measured_jitter_matches_the_configuration() -> None:
     report = measure_jitter(frames)
     for group, sigma in noise.jitter_m.items():
         assert report.sigma_m[group] == pytest.approx(sigma, rel=0.06), group
+        # ... and as smoothed as configured: the second difference's lag-1 autocorrelation.
+        a = noise.jitter_smoothing[group]
+        assert report.d2_lag1[group] == pytest.approx(ma1_d2_lag1(a), abs=0.03), group
+
+
+def test_white_noise_shows_the_white_autocorrelation() -> None:
+    noise = SensorNoise(
+        jitter_smoothing={g: 0.0 for g in JOINT_GROUPS},
+        inferred_fraction={g: 0.0 for g in JOINT_GROUPS},
+        drop_prob=0.0,
+    )
+    report = measure_jitter(list(SensorModel(noise, seed=6).apply_all(static_frames())))
+    for group, sigma in noise.jitter_m.items():
+        assert report.sigma_m[group] == pytest.approx(sigma, rel=0.06), group
+        assert report.d2_lag1[group] == pytest.approx(WHITE_D2_LAG1, abs=0.03), group
+    assert ma1_from_d2_lag1(ma1_d2_lag1(0.37)) == pytest.approx(0.37)
 
 
 def test_default_noise_reproduces_the_ntu_measurement() -> None:

@@ -6,6 +6,13 @@ motion contributes only its acceleration × dt² (about 1 mm for 1 m/s² at 30 H
 deviation (×1.4826) instead of a standard deviation keeps the fast parts of a movement from
 inflating the estimate. Using one estimator for the NTU samples and for the sensor model's output
 is what makes "the synthetic jitter matches the real one" a testable statement.
+
+Whether the noise is white shows in the second difference's lag-1 autocorrelation
+(:attr:`JitterReport.d2_lag1`): exactly −2/3 for white noise, higher for noise the sensor
+smoothed. Kinect v2 data sits between −0.6 and −0.4 (even for a still torso, so it is the SDK's
+smoothing, not motion); the sensor model reproduces it with moving-average noise
+e[t] + a·e[t−1], whose coefficient ``a`` follows from that autocorrelation
+(:func:`ma1_from_d2_lag1`).
 """
 
 from __future__ import annotations
@@ -47,12 +54,67 @@ def robust_sigma_from_second_difference(d2: np.ndarray) -> float:
     return 1.4826 * mad / np.sqrt(6.0)
 
 
+#: The lag-1 autocorrelation of the second difference of white noise.
+WHITE_D2_LAG1 = -2.0 / 3.0
+
+
+def _ma1_d2_kernel(a: float) -> np.ndarray:
+    """Second difference of MA(1) noise e[t] + a·e[t−1], as a kernel on the white e."""
+    return np.convolve([1.0, -2.0, 1.0], [1.0, a])
+
+
+def ma1_d2_variance(a: float) -> float:
+    """Variance of the second difference of e[t] + a·e[t−1] for unit-variance white e."""
+    k = _ma1_d2_kernel(a)
+    return float(np.dot(k, k))
+
+
+def ma1_d2_lag1(a: float) -> float:
+    """Lag-1 autocorrelation of that second difference: −2/3 at a = 0, −1/4 at a = 1."""
+    k = _ma1_d2_kernel(a)
+    return float(np.dot(k[:-1], k[1:]) / np.dot(k, k))
+
+
+def ma1_from_d2_lag1(r1: float) -> float:
+    """The moving-average coefficient ``a`` in [0, 1] whose noise shows lag-1 correlation r1."""
+    if not np.isfinite(r1) or r1 <= WHITE_D2_LAG1:
+        return 0.0
+    if r1 >= ma1_d2_lag1(1.0):
+        return 1.0
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if ma1_d2_lag1(mid) < r1:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def robust_lag1_correlation(series: list[np.ndarray]) -> float:
+    """Median lag-1 autocorrelation over series, each clipped at 3 robust σ against motion."""
+    values = []
+    for s in series:
+        s = s[np.isfinite(s)]
+        if s.size < 10:
+            continue
+        s = s - np.median(s)
+        scale = 1.4826 * float(np.median(np.abs(s)))
+        if scale <= 0:
+            continue
+        s = np.clip(s, -3 * scale, 3 * scale)
+        values.append(float(np.corrcoef(s[:-1], s[1:])[0, 1]))
+    return float(np.median(values)) if values else float("nan")
+
+
 @dataclass(frozen=True, slots=True)
 class JitterReport:
     """What :func:`measure_jitter` found, per joint group."""
 
-    #: Per-axis jitter σ in metres, per joint group.
+    #: Per-axis jitter σ in metres, per joint group (white-equivalent: |second difference|/√6).
     sigma_m: dict[str, float]
+    #: Lag-1 autocorrelation of the second difference per group (white noise: −2/3).
+    d2_lag1: dict[str, float]
     #: Fraction of joint observations reported as inferred (state 1), per group.
     inferred_fraction: dict[str, float]
     #: Fraction reported as not tracked (state 0 or absent), per group.
@@ -83,6 +145,7 @@ def measure_jitter(frames: Iterable[Frame]) -> JitterReport:
     """
     runs, frame_count = _tracks(frames)
     d2_by_joint: list[list[np.ndarray]] = [[] for _ in range(NUM_JOINTS)]
+    runs_by_joint: list[list[np.ndarray]] = [[] for _ in range(NUM_JOINTS)]
     states: list[np.ndarray] = []
     run_lengths: list[int] = []
     for track in runs.values():
@@ -96,6 +159,9 @@ def measure_jitter(frames: Iterable[Frame]) -> JitterReport:
             )
             for j in range(NUM_JOINTS):
                 d2_by_joint[j].append(d2[ok[:, j], j])
+                # For the autocorrelation, consecutive values only: untracked gaps become NaN.
+                series = np.where(ok[:, j, None], d2[:, j], np.nan)
+                runs_by_joint[j].extend(series[:, axis] for axis in range(3))
         inferred = tracking == INFERRED
         for j in range(NUM_JOINTS):
             column = inferred[:, j].astype(np.int8)
@@ -104,6 +170,7 @@ def measure_jitter(frames: Iterable[Frame]) -> JitterReport:
             run_lengths.extend((ends - starts).tolist())
     all_states = np.concatenate(states) if states else np.zeros((0, NUM_JOINTS), np.int8)
     sigma: dict[str, float] = {}
+    d2_lag1: dict[str, float] = {}
     inferred_fraction: dict[str, float] = {}
     untracked_fraction: dict[str, float] = {}
     per_joint: dict[str, float] = {}
@@ -118,11 +185,13 @@ def measure_jitter(frames: Iterable[Frame]) -> JitterReport:
         sigma[group] = robust_sigma_from_second_difference(
             np.concatenate(parts) if parts else np.zeros(0)
         )
+        d2_lag1[group] = robust_lag1_correlation([s for j in idx for s in runs_by_joint[j]])
         column = all_states[:, idx]
         inferred_fraction[group] = float((column == INFERRED).mean()) if column.size else 0.0
         untracked_fraction[group] = float((column == 0).mean()) if column.size else 0.0
     return JitterReport(
         sigma_m=sigma,
+        d2_lag1=d2_lag1,
         inferred_fraction=inferred_fraction,
         untracked_fraction=untracked_fraction,
         inferred_run_frames=float(np.mean(run_lengths)) if run_lengths else 0.0,

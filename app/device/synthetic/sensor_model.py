@@ -3,9 +3,10 @@
 What it adds, all drawn from one seeded numpy Generator so a scenario renders identically every
 time:
 
-- **jitter**: white Gaussian noise per joint and axis, with a standard deviation per joint group.
-  The defaults are what :func:`app.device.jitter.measure_jitter` finds on the five NTU RGB+D
-  samples (docs/device.md), so the synthetic data is as noisy as real Kinect v2 data *by the same
+- **jitter**: Gaussian noise per joint and axis, with a size per joint group, smoothed like the
+  Kinect SDK's output (moving-average noise e[t] + a·e[t−1]). The defaults (size and smoothing)
+  are what :func:`app.device.jitter.measure_jitter` finds on the five NTU RGB+D samples
+  (docs/device.md), so the synthetic data is as noisy as real Kinect v2 data *by the same
   estimator*;
 - **bias**: a constant per-body, per-joint offset (the skeleton fit's systematic error, which a
   filter cannot remove); not measurable without ground truth, so an assumption (1 cm);
@@ -24,7 +25,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from app.device.jitter import GROUP_OF_JOINT, JOINT_GROUPS
+from app.device.jitter import GROUP_OF_JOINT, JOINT_GROUPS, ma1_d2_variance
 from app.pipeline.skeleton import INFERRED, NOT_TRACKED, NUM_JOINTS, TRACKED, Body, Frame
 
 #: Per-axis jitter σ (m) per joint group, measured on the NTU samples (pooled, 447 frames).
@@ -35,6 +36,16 @@ MEASURED_JITTER_M: dict[str, float] = {
     "hands": 0.0034,
     "fingers": 0.0079,
     "legs": 0.00069,
+}
+#: Moving-average coefficient of the jitter per group, fitted to the NTU samples' second-difference
+#: autocorrelation (0 would be white noise).
+MEASURED_JITTER_SMOOTHING: dict[str, float] = {
+    "torso": 0.52,
+    "head": 0.46,
+    "elbows": 0.52,
+    "hands": 0.42,
+    "fingers": 0.19,
+    "legs": 0.41,
 }
 #: Fraction of frames each group is reported inferred in the NTU samples. Those actions keep the
 #: hands in front of the body (occluded), so this is a pessimistic rate.
@@ -53,6 +64,10 @@ def _default_jitter() -> dict[str, float]:
     return dict(MEASURED_JITTER_M)
 
 
+def _default_smoothing() -> dict[str, float]:
+    return dict(MEASURED_JITTER_SMOOTHING)
+
+
 def _clear_view_inferred() -> dict[str, float]:
     # An operator pointing in the open occludes far less than NTU's actions do.
     return {g: f / 10.0 for g, f in MEASURED_INFERRED_FRACTION.items()}
@@ -62,7 +77,10 @@ def _clear_view_inferred() -> dict[str, float]:
 class SensorNoise:
     """How imperfect the simulated sensor is. ``SensorNoise()`` is a Kinect v2 in clear view."""
 
+    #: Per-axis jitter σ (m) per group, as the second-difference estimator measures it.
     jitter_m: dict[str, float] = field(default_factory=_default_jitter)
+    #: Moving-average coefficient a in [0, 1] per group (0: white noise).
+    jitter_smoothing: dict[str, float] = field(default_factory=_default_smoothing)
     bias_m: float = 0.01
     inferred_fraction: dict[str, float] = field(default_factory=_clear_view_inferred)
     inferred_run_frames: float = MEASURED_INFERRED_RUN_FRAMES
@@ -78,6 +96,7 @@ class SensorNoise:
         """A perfect sensor: frames pass unchanged (useful to switch noise off live)."""
         return cls(
             jitter_m={g: 0.0 for g in JOINT_GROUPS},
+            jitter_smoothing={g: 0.0 for g in JOINT_GROUPS},
             bias_m=0.0,
             inferred_fraction={g: 0.0 for g in JOINT_GROUPS},
             inferred_error_m=0.0,
@@ -117,8 +136,12 @@ class SensorModel:
         self._rng = np.random.default_rng(self.seed)
         self._bias: dict[str, np.ndarray] = {}
         self._inferred: dict[str, np.ndarray] = {}
+        self._previous_e: dict[str, np.ndarray] = {}
         self._last_t = -np.inf
-        self._sigma = self.noise.per_joint(self.noise.jitter_m)
+        self._smoothing = np.clip(self.noise.per_joint(self.noise.jitter_smoothing), 0.0, 1.0)
+        # Scale the smoothed noise so the second-difference estimator sees exactly jitter_m.
+        d2_variance = np.array([ma1_d2_variance(float(a)) for a in self._smoothing])
+        self._sigma = self.noise.per_joint(self.noise.jitter_m) * np.sqrt(6.0 / d2_variance)
         fraction = np.clip(self.noise.per_joint(self.noise.inferred_fraction), 0.0, 0.95)
         run = max(self.noise.inferred_run_frames, 1.0)
         self._p_leave = np.full(NUM_JOINTS, 1.0 / run)
@@ -153,11 +176,15 @@ class SensorModel:
         if body.id not in self._bias:
             self._bias[body.id] = rng.normal(0.0, noise.bias_m, (NUM_JOINTS, 3))
             self._inferred[body.id] = np.zeros(NUM_JOINTS, bool)
+            self._previous_e[body.id] = rng.normal(0.0, 1.0, (NUM_JOINTS, 3))
         inferred = self._inferred[body.id]
         u = rng.random(NUM_JOINTS)
         inferred[:] = np.where(inferred, u >= self._p_leave, u < self._p_enter)
         joints = body.joints + self._bias[body.id]
-        joints = joints + rng.normal(0.0, 1.0, (NUM_JOINTS, 3)) * self._sigma[:, None]
+        e = rng.normal(0.0, 1.0, (NUM_JOINTS, 3))
+        smoothed = e + self._smoothing[:, None] * self._previous_e[body.id]
+        self._previous_e[body.id] = e
+        joints = joints + smoothed * self._sigma[:, None]
         if noise.inferred_error_m > 0:
             extra = rng.normal(0.0, noise.inferred_error_m, (NUM_JOINTS, 3))
             joints = joints + extra * inferred[:, None]
