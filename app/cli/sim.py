@@ -76,7 +76,7 @@ def _table(result: dict[str, Any], controller: str, map_name: str, seed: int) ->
     )
     table.add_column("trial", justify="right")
     for key in RESULT_KEYS:
-        table.add_column(key, justify="right")
+        table.add_column(key, justify="right", overflow="fold")
     for row in result["trials"]:
         table.add_row(str(row["trial"]), *(_cell(row[key]) for key in RESULT_KEYS))
     mean = result["mean"]
