@@ -186,3 +186,20 @@ def test_trail_is_capped_for_long_sessions(sim: Simulation) -> None:
     trail = sim.state()["trail"]
     assert len(trail) == TRAIL_MAX_POINTS
     assert trail[-1] == [sim.pose.x, sim.pose.y]
+
+
+def test_awaiting_command_is_what_the_operator_sees() -> None:
+    hallway = load_map("hallway")
+    sim = Simulation(hallway, RobotConfig(), controller="feedback")
+    assert sim.awaiting_command and sim.state()["awaiting_command"] is True
+    sim.command(90.0, 3.0)
+    sim.step(0.1)
+    assert not sim.awaiting_command and not sim.waiting
+    notices = []
+    while not sim.waiting and sim.t < 20.0:
+        notices += sim.step(0.1)
+    assert sim.awaiting_command and notices[-1]["type"] == "waiting"
+    assert sim.pose.position == pytest.approx(hallway.path[1], abs=1e-6)
+    sim.command(0.0, 3.0)
+    sim.step(0.1)
+    assert not sim.awaiting_command

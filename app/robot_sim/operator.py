@@ -166,7 +166,8 @@ class HallwayOperator:
                 ahead = min(ahead, remaining)  # not past this corridor's corner yet
             target = self._visible_target(position, ahead)
             heading = vector_heading(target - position)
-            self._point(t, heading, "recover" if sim.wall_hits else "start")
+            why = "start" if not self.gestures else "junction" if sim.waiting else "recover"
+            self._point(t, heading, why)
             return
         self._react_at = None
         corner = segment + 1
@@ -196,11 +197,8 @@ class HallwayOperator:
         return target
 
     def _needs_gesture(self) -> bool:
-        """The robot stands and will not move on its own: no command, or waiting to be told."""
-        sim = self.sim
-        if sim.controller.state().get("command") is None:
-            return True
-        return getattr(sim.controller, "mode", None) == "waiting"
+        """The robot stands and will not move on its own (what its status light would show)."""
+        return self.sim.awaiting_command
 
     def _point(self, t: float, heading_deg: float, why: str) -> None:
         error = draw_aim_error(

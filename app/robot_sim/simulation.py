@@ -162,7 +162,7 @@ class Simulation:
             return []  # a zero step only applies the events
         self.t += dt
         notices: list[Notice] = []
-        was_waiting = getattr(self.controller, "mode", None) == "waiting"
+        was_waiting = self.waiting
         drive = self.controller.drive(self.pose, dt)
         cfg = self._config
         result = move(
@@ -203,15 +203,22 @@ class Simulation:
             self.completion_time = self.t
             self.pose = Pose(self.pose.x, self.pose.y, self.pose.heading_deg, 0.0)
             notices.append({"type": "goal_reached", "t": self.t})
-        elif not was_waiting and getattr(self.controller, "mode", None) == "waiting":
+        elif not was_waiting and self.waiting:
             notices.append({"type": "waiting", "t": self.t})
         return notices
 
     # -- views -----------------------------------------------------------------------------
 
     @property
-    def is_stopped(self) -> bool:
-        return self.pose.speed == 0.0
+    def waiting(self) -> bool:
+        """The feedback controller stopped at a junction and wants a gesture."""
+        return getattr(self.controller, "mode", None) == "waiting"
+
+    @property
+    def awaiting_command(self) -> bool:
+        """The robot will not move until someone points: no command (start, after a wall hit,
+        after losing the operator) or waiting at a junction."""
+        return not self.goal_reached and (self._command is None or self.waiting)
 
     def metrics(self) -> dict[str, Any]:
         """The experiment's numbers so far (the paper's Table 3 columns and more)."""
@@ -248,6 +255,7 @@ class Simulation:
             "controller_state": self.controller.state(),
             "wall_hits": self.hits[-50:],
             "goal_reached": self.goal_reached,
+            "awaiting_command": self.awaiting_command,
             "metrics": self.metrics(),
         }
         if trail:
