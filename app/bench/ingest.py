@@ -10,16 +10,23 @@ by running the same frames through a local :class:`~app.pipeline.recognizer.Reco
 
 To measure many gestures in a short run, frames are sent faster than real time (``rate_hz``),
 but each hold-completing frame is sent after a pause of one 30 Hz frame period, so it meets an
-idle pipeline exactly as it would in a live 30 Hz stream. Server and client share this process
-(the server's in-process start helper), so the figure includes their contention for the GIL.
+idle pipeline exactly as it would in a live 30 Hz stream. The server runs in this process (its
+in-process start helper); the client runs in a child process, as a tracker would, and times
+both ends on its own clock.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
+import subprocess
+import sys
 import tempfile
 import threading
 import time
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -93,56 +100,89 @@ class _EventListener(threading.Thread):
         self._ws.close()
 
 
-def bench_ingest_latency(gestures: int = 100, rate_hz: float = 300.0, seed: int = 0) -> dict:
-    """``{"p50_ms", "p99_ms", "max_ms", "mean_ms", "gestures", "matched", ...}``."""
+def measure_client(url: str, gestures: int, rate_hz: float, seed: int = 0) -> dict[str, Any]:
+    """The producer and listener against a running server at ``url`` (``ws://host:port``).
+
+    Returns per-gesture latencies (s) and the counts; both clocks are this process's.
+    """
     from websockets.sync.client import connect
 
+    frames = gesture_stream(gestures, seed)
+    lines = [encode_frame(f) for f in frames]
+    triggers = detection_frames(frames, PointbotConfig())
+    sent_at: dict[float, float] = {}
+    listener = _EventListener(f"{url}/ws/events")
+    listener.start()
+    with connect(f"{url}/ws/frames", max_size=None) as producer:
+        period = 1.0 / rate_hz
+        next_due = time.perf_counter()
+        for i, line in enumerate(lines):
+            if i in triggers:
+                time.sleep(FRAME_PERIOD_S)
+                sent_at[round(frames[i].t, 6)] = time.perf_counter()
+            else:
+                delay = next_due - time.perf_counter()
+                if delay > 0:
+                    time.sleep(delay)
+            producer.send(line)
+            reply = json.loads(producer.recv())
+            if "error" in reply:
+                raise RuntimeError(f"server refused frame {i}: {reply}")
+            next_due = max(next_due + period, time.perf_counter())
+    deadline = time.perf_counter() + 2.0
+    while time.perf_counter() < deadline:
+        with listener.lock:
+            if set(sent_at) <= set(listener.arrivals):
+                break
+        time.sleep(0.01)
+    listener.close()
+    listener.join(1.0)
+    with listener.lock:
+        arrivals = dict(listener.arrivals)
+    return {
+        "latencies_s": [arrivals[t] - sent for t, sent in sent_at.items() if t in arrivals],
+        "expected_events": len(sent_at),
+        "unexpected_events": len(set(arrivals) - set(sent_at)),
+        "frames": len(frames),
+    }
+
+
+def _run_client(url: str, gestures: int, rate_hz: float, seed: int) -> dict[str, Any]:
+    """:func:`measure_client` in a fresh interpreter: a tracker is its own process."""
+    root = str(Path(__file__).resolve().parents[2])
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+    args = ["--url", url, "--gestures", str(gestures), "--rate", str(rate_hz), "--seed", str(seed)]
+    completed = subprocess.run(
+        [sys.executable, "-m", "app.bench.ingest", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+        check=False,
+    )
+    if completed.returncode != 0:
+        raise RuntimeError(f"ingest benchmark client failed: {completed.stderr.strip()[-2000:]}")
+    return json.loads(completed.stdout)
+
+
+def bench_ingest_latency(gestures: int = 100, rate_hz: float = 300.0, seed: int = 0) -> dict:
+    """``{"p50_ms", "p99_ms", "max_ms", "mean_ms", "gestures", "matched", ...}``."""
     from app.server import start_server
 
     config = PointbotConfig()
-    frames = gesture_stream(gestures, seed)
-    lines = [encode_frame(f) for f in frames]
-    triggers = detection_frames(frames, config)
-    sent_at: dict[float, float] = {}
     with tempfile.TemporaryDirectory(prefix="pointbot-bench-") as tmp:
         server = start_server(config, "ingest", viser_port=None, recordings_dir=tmp)
         try:
-            listener = _EventListener(f"{server.ws_url}/ws/events")
-            listener.start()
-            with connect(f"{server.ws_url}/ws/frames", max_size=None) as producer:
-                period = 1.0 / rate_hz
-                next_due = time.perf_counter()
-                for i, line in enumerate(lines):
-                    if i in triggers:
-                        time.sleep(FRAME_PERIOD_S)
-                        sent_at[round(frames[i].t, 6)] = time.perf_counter()
-                    else:
-                        delay = next_due - time.perf_counter()
-                        if delay > 0:
-                            time.sleep(delay)
-                    producer.send(line)
-                    reply = json.loads(producer.recv())
-                    if "error" in reply:
-                        raise RuntimeError(f"server refused frame {i}: {reply}")
-                    next_due = max(next_due + period, time.perf_counter())
-            deadline = time.perf_counter() + 2.0
-            while time.perf_counter() < deadline:
-                with listener.lock:
-                    if set(sent_at) <= set(listener.arrivals):
-                        break
-                time.sleep(0.01)
-            listener.close()
-            listener.join(1.0)
+            client = _run_client(server.ws_url, gestures, rate_hz, seed)
             # The server's /ws/events handler notices a closed client only when it next sends;
             # one last event lets it finish cleanly instead of being cancelled at shutdown.
             server.runtime.bus.publish({"type": "bench_done", "t": None})
             time.sleep(0.05)
-            health_errors = server.runtime.input_errors.as_dict()
+            input_errors = server.runtime.input_errors.as_dict()
         finally:
             server.stop()
-    with listener.lock:
-        arrivals = dict(listener.arrivals)
-    latencies = np.array([arrivals[t] - sent for t, sent in sent_at.items() if t in arrivals])
+    latencies = np.array(client["latencies_s"])
     if latencies.size == 0:
         raise RuntimeError("no pointing_started arrived on /ws/events")
     ms = latencies * 1000.0
@@ -152,11 +192,26 @@ def bench_ingest_latency(gestures: int = 100, rate_hz: float = 300.0, seed: int 
         "max_ms": round(float(ms.max()), 3),
         "mean_ms": round(float(ms.mean()), 3),
         "gestures": gestures,
-        "expected_events": len(sent_at),
+        "expected_events": client["expected_events"],
         "matched": int(latencies.size),
-        "unexpected_events": len(set(arrivals) - set(sent_at)),
-        "frames": len(frames),
+        "unexpected_events": client["unexpected_events"],
+        "frames": client["frames"],
         "rate_hz": rate_hz,
         "hold_s": config.detection.hold_s,
-        "input_errors": health_errors,
+        "input_errors": input_errors,
+        "load_avg_1min": round(os.getloadavg()[0], 2),  # others on the machine skew timing
     }
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description="The ingest benchmark's client (a child).")
+    parser.add_argument("--url", required=True)
+    parser.add_argument("--gestures", type=int, default=100)
+    parser.add_argument("--rate", type=float, default=300.0)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    print(json.dumps(measure_client(args.url, args.gestures, args.rate, args.seed)))
+
+
+if __name__ == "__main__":
+    main()

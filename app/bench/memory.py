@@ -9,7 +9,7 @@ falls back to recognizer → simulation directly and says so in ``"pipeline"``.
 
 Each run length is measured in a fresh interpreter (``python -m app.bench.memory --seconds N``),
 so one run's garbage cannot inflate the other's figure; the child reports VmRSS from
-``/proc/self/status`` after a full garbage collection, and its peak (``ru_maxrss``).
+``/proc/self/status`` after a full garbage collection, and its peak (VmHWM).
 """
 
 from __future__ import annotations
@@ -34,18 +34,31 @@ from app.pipeline.skeleton import Frame
 FPS = 30.0
 
 
-def rss_mb() -> float:
-    """Current resident set size (MB) from /proc; ru_maxrss where /proc is absent."""
+def _status_mb(key: str) -> float | None:
     try:
         for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
+            if line.startswith(f"{key}:"):
                 return int(line.split()[1]) / 1024.0
     except OSError:
         pass
-    return peak_rss_mb()
+    return None
+
+
+def rss_mb() -> float:
+    """Current resident set size (MB) from /proc; the peak where /proc is absent."""
+    value = _status_mb("VmRSS")
+    return value if value is not None else peak_rss_mb()
 
 
 def peak_rss_mb() -> float:
+    """This process's RSS high-water mark (MB).
+
+    VmHWM, not ``ru_maxrss``: on Linux ``ru_maxrss`` survives ``exec``, so a child started from
+    a big parent would report the parent's peak as its own.
+    """
+    value = _status_mb("VmHWM")
+    if value is not None:
+        return value
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return peak / (1024.0 * 1024.0) if sys.platform == "darwin" else peak / 1024.0
 
@@ -133,7 +146,7 @@ def run(seconds: float, seed: int = 0, checkpoint_s: float = 60.0) -> dict[str, 
             "seconds": seconds,
             "frames": frames,
             "rss_mb": round(rss_mb(), 2),
-            "peak_mb": round(max(peak_rss_mb(), rss_mb()), 2),
+            "peak_mb": round(peak_rss_mb(), 2),
             "rss_by_checkpoint_mb": checkpoints,
             "pipeline": pipeline.kind,
             "trials_completed": pipeline.trials,

@@ -192,4 +192,5 @@ def bench_scene(window_s: float = 10.0, warmup_s: float = 2.0, bodies: int = 6) 
             for name, cpu in sorted(scene["threads_cpu_s"].items(), key=lambda kv: -kv[1])
         },
         "window_s": window_s,
+        "load_avg_1min": round(os.getloadavg()[0], 2),  # others on the machine skew timing
     }
