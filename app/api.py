@@ -376,14 +376,18 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
         try:
             return runtime.patch_config(patch, origin="api")
         except ValidationError as error:
-            problems = [
-                {
-                    "field": ".".join(str(p) for p in e["loc"]) or "(root)",
-                    "message": e["msg"],
-                    "input": e.get("input") if _jsonable(e.get("input")) else None,
-                }
-                for e in error.errors()
-            ]
+            problems = []
+            for e in error.errors():
+                field = _field_path(e["loc"])
+                if any(p["field"] == field for p in problems):  # one per field (unions)
+                    continue
+                problems.append(
+                    {
+                        "field": field,
+                        "message": e["msg"],
+                        "input": e.get("input") if _jsonable(e.get("input")) else None,
+                    }
+                )
             message = "; ".join(f"{p['field']}: {p['message']}" for p in problems)
             raise _reject(runtime, 422, "config", message, errors=problems) from None
 
@@ -566,6 +570,12 @@ def _ingest_message(runtime: Runtime, data: str) -> dict[str, Any]:
             }
         accepted += 1
     return {"accepted": accepted, "t": last_t}
+
+
+def _field_path(loc: tuple[Any, ...]) -> str:
+    """A dotted field name from a pydantic error location, without union-member tags."""
+    parts = [str(p) for p in loc if not (isinstance(p, str) and ("[" in p or "(" in p))]
+    return ".".join(parts) or "(root)"
 
 
 def _jsonable(value: Any) -> bool:

@@ -41,7 +41,7 @@ Mode = Literal["auto", "manual"]
 ArmChoice = Literal["auto", "left", "right"]
 
 #: Where passers-by walk: across the view, behind the operator (camera x, z in metres).
-PASSER_PATH = ((-2.5, 3.2), (2.5, 3.2))
+PASSER_PATH = ((-3.0, 3.4), (3.0, 3.4))
 MAX_PASSERS = 4
 
 
@@ -186,7 +186,7 @@ class DemoSource(PulledSource):
             shape=shape,
             placement=Placement(x_m=start[0], z_m=start[1]),
         )
-        self._passers.append((person, Walk(start, end, speed_m_s=1.0), self._k / self.fps))
+        self._passers.append((person, Walk(start, end, speed_m_s=0.9), self._k / self.fps))
 
     def _make_sensor(self, level: float) -> SensorModel | None:
         if level <= 0:

@@ -415,7 +415,12 @@ class Runtime:
         self.stats.frame_arrived(elapsed)
         published = [self.bus.publish(e) for e in events]
         if self.robot is not None:
-            published += [self.bus.publish(e) for e in self.robot.handle(events, frame)]
+            try:
+                notices = self.robot.handle(events, frame)
+            except Exception as error:  # a simulator bug must not stop recognition
+                self._loop_error(error)
+                notices = []
+            published += [self.bus.publish(e) for e in notices]
         if self.recorder is not None:
             try:
                 self.recorder.write(frame)

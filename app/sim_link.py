@@ -48,7 +48,8 @@ class SimulationLink:
         if not math.isfinite(dt) or dt < 0:
             dt = 0.0
         dt = min(dt, MAX_STEP_S)
-        if self._paused:
+        if self._paused or dt <= 0.0:
+            # A zero step (the first frame) only applies the events: controllers divide by dt.
             self.sim.apply_events(events)
             return []
         notices = self.sim.step(dt, events)

@@ -28,9 +28,9 @@ from app.scene.meshes import cylinder, sphere
 MAX_BODIES = 8
 """Bodies drawn at once; more are counted in the status panel but not drawn."""
 
-JOINT_RADIUS_M = 0.028
-HEAD_RADIUS_M = 0.075
-BAND_RADIUS_M = 0.5
+JOINT_RADIUS_M = 0.035
+HEAD_RADIUS_M = 0.085
+BAND_RADIUS_M = 0.35
 RAY_LENGTH_M = 4.0
 MAX_RAY_M = 8.0
 
@@ -125,7 +125,7 @@ class BodiesLayer:
             batched_positions=np.zeros((n_bands, 3)),
             batched_scales=np.zeros((n_bands, 3)),
             batched_colors=np.tile(BAND_COLORS["idle"], (n_bands, 1)),
-            opacity=0.22,
+            opacity=0.18,
             lod="off",
             side="double",
             cast_shadow=False,

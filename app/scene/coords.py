@@ -16,11 +16,11 @@ import numpy as np
 #: The sensor's height above the floor (m): the synthetic scene's floor is at camera y = −0.9.
 SENSOR_HEIGHT_M = 0.9
 #: The top-view diagram (the paper's Figure 3): its centre on the floor and its radius (m).
-TOPVIEW_CENTER = np.array([-2.7, -2.2, 0.01])
-TOPVIEW_RADIUS_M = 0.95
+TOPVIEW_CENTER = np.array([-2.3, -2.5, 0.01])
+TOPVIEW_RADIUS_M = 0.85
 #: The hallway drawing: world metres per map pixel, and where the map's (0, 0) lies.
-HALLWAY_SCALE = 0.07
-HALLWAY_ORIGIN = np.array([1.75, -6.1, 0.0])
+HALLWAY_SCALE = 0.055
+HALLWAY_ORIGIN = np.array([1.35, -5.7, 0.0])
 
 
 def camera_to_world(points: np.ndarray, yaw_deg: float = 0.0) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 import viser
 
 from app.scene.coords import HALLWAY_SCALE, heading_to_world, map_to_world, yaw_wxyz
-from app.scene.meshes import circle_segments, cylinder, sphere
+from app.scene.meshes import box, circle_segments, cylinder, sphere
 
 TRAIL_CAPACITY = 1500
 HIT_CAPACITY = 50
@@ -28,19 +28,28 @@ class HallwayLayer:
     def __init__(self, server: viser.ViserServer, map_json: dict[str, Any]) -> None:
         scene = server.scene
         walls = np.asarray(map_json["walls"], dtype=np.float64)
-        self.walls = scene.add_line_segments(
+        # Walls as thin boxes (one batched mesh, one instance per wall segment).
+        starts, ends = map_to_world(walls[:, 0]), map_to_world(walls[:, 1])
+        delta = ends - starts
+        lengths = np.linalg.norm(delta[:, :2], axis=1)
+        headings = np.degrees(np.arctan2(delta[:, 0], delta[:, 1]))
+        box_v, box_f = box()
+        self.walls = scene.add_batched_meshes_simple(
             "/hallway/walls",
-            map_to_world(walls, z=0.01),
-            (60, 60, 60),
-            thickness=0.035,
+            box_v,
+            box_f,
+            batched_wxyzs=np.array([yaw_wxyz(h) for h in headings]),
+            batched_positions=(starts + ends) / 2 + [0.0, 0.0, WALL_HEIGHT_M / 2],
+            batched_scales=np.stack(
+                [np.full(len(walls), 0.025), lengths + 0.025, np.full(len(walls), WALL_HEIGHT_M)],
+                axis=1,
+            ),
+            batched_colors=(95, 100, 110),
+            lod="off",
+            cast_shadow=False,
+            receive_shadow=False,
         )
-        # Wall tops too, so the corridor reads as walls in 3D, not as lines on the floor.
-        self.wall_tops = scene.add_line_segments(
-            "/hallway/wall_tops",
-            map_to_world(walls, z=WALL_HEIGHT_M),
-            (120, 120, 120),
-            thickness=0.02,
-        )
+        self.wall_segments = map_to_world(walls, z=0.0)
         path = np.asarray(map_json["path"], dtype=np.float64)
         centre = map_to_world(np.stack([path[:-1], path[1:]], axis=1), z=0.003)
         self.centre = scene.add_line_segments(

@@ -57,3 +57,15 @@ def circle_segments(center: np.ndarray, radius: float, count: int = 64) -> np.nd
         [np.cos(angles), np.sin(angles), np.zeros_like(angles)], axis=1
     )
     return np.stack([points[:-1], points[1:]], axis=1)
+
+
+@functools.cache
+def box() -> tuple[np.ndarray, np.ndarray]:
+    """A unit cube centred on the origin (scale it per axis)."""
+    v = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)])
+    faces = [
+        (0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5),  # -x, +x
+        (0, 4, 5), (0, 5, 1), (2, 3, 7), (2, 7, 6),  # -y, +y
+        (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3),  # -z, +z
+    ]  # fmt: skip
+    return v.astype(np.float32), np.array(faces, np.uint32)

@@ -31,10 +31,12 @@ class SceneView:
     def __init__(self, server: viser.ViserServer, runtime: Runtime) -> None:
         self.server = server
         self.runtime = runtime
-        server.gui.configure_theme(control_width="large", dark_mode=False)
+        server.gui.configure_theme(control_width="medium", dark_mode=False)
         server.scene.set_up_direction("+z")
-        server.initial_camera.position = (0.6, -8.6, 3.6)
-        server.initial_camera.look_at = (0.6, -2.9, 0.7)
+        # From behind the person (south), a little to the east: the person, the top view
+        # (west) and the hallway (east) all in view, left of the GUI panel.
+        server.initial_camera.position = (0.7, -7.4, 4.0)
+        server.initial_camera.look_at = (0.6, -2.9, 0.5)
         self.room = RoomLayer(server)
         self.bodies = BodiesLayer(server)
         self.topview = TopViewLayer(server)

@@ -1,0 +1,237 @@
+"""Ingest over a real uvicorn on loopback: good frames make events, bad ones 422/413, counted."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import httpx
+import pytest
+from websockets.sync.client import connect
+
+from app.config import preset_config
+from app.server import start_server
+from tests.server_support import WAIT_S, EventSocket, frame_objects, gesture
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory):
+    """The paper preset (no filter), so detection times are exact frame times."""
+    running = start_server(
+        preset_config("paper"),
+        "ingest",
+        viser_port=None,
+        recordings_dir=tmp_path_factory.mktemp("recordings"),
+    )
+    yield running
+    running.stop()
+
+
+@pytest.fixture(scope="module")
+def client(server):
+    with httpx.Client(base_url=server.api_url, timeout=WAIT_S, trust_env=False) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def first_gesture(server, client):
+    """One gesture at 45° posted as a JSON array, seen on /ws/events; later tests build on it."""
+    g = gesture(45.0, t0=0.0)
+    with EventSocket(f"{server.ws_url}/ws/events") as events:
+        response = client.post("/api/frames", json=frame_objects(g.frames))
+        assert response.status_code == 200, response.text
+        assert response.json() == {"accepted": len(g.frames), "t": g.frames[-1].t}
+        started = events.wait_for(lambda e: e["type"] == "pointing_started")
+        ended = events.wait_for(lambda e: e["type"] == "pointing_ended")
+    return g, started, ended
+
+
+def test_a_gesture_posted_as_frames_is_detected_at_the_exact_frame(first_gesture):
+    g, started, ended = first_gesture
+    assert started["body_id"] == "1"
+    assert started["arm"] == "right"
+    assert started["compass"] == "NE"
+    assert started["heading_deg"] == pytest.approx(45.0, abs=0.5)
+    # The hand enters the 13 cm band, the pose is held 1 s: the first frame after that fires.
+    assert started["t"] == pytest.approx(g.truth.expected_detection_t(1.0), abs=1e-9)
+    assert started["detection_s"] == pytest.approx(1.0, abs=1 / 30 + 1e-9)
+    assert ended["t"] > started["t"]
+    assert ended["id"] > started["id"]
+
+
+def test_events_endpoint_pages_through_the_history_with_increasing_ids(first_gesture, client):
+    _, started, _ = first_gesture
+    page = client.get("/api/events", params={"since": 0, "limit": 1000}).json()
+    ids = [e["id"] for e in page["events"]]
+    assert ids == sorted(ids) and len(set(ids)) == len(ids)
+    assert page["last_id"] == ids[-1]
+    assert started["id"] in ids
+    after = client.get("/api/events", params={"since": started["id"], "limit": 2}).json()
+    assert [e["id"] for e in after["events"]] == [started["id"] + 1, started["id"] + 2][
+        : len(after["events"])
+    ]
+    assert all(e["id"] > started["id"] for e in after["events"])
+    bad = client.get("/api/events", params={"limit": 0})
+    assert bad.status_code == 422
+
+
+def test_ws_events_replays_history_since_an_id(first_gesture, server):
+    _, started, _ = first_gesture
+    with EventSocket(f"{server.ws_url}/ws/events?since={started['id'] - 1}") as events:
+        replayed = events.wait_for(lambda e: e["id"] == started["id"])
+    assert replayed["type"] == "pointing_started"
+    assert replayed["heading_deg"] == started["heading_deg"]
+
+
+def test_state_shows_the_body_with_filtered_joints_and_phase(first_gesture, client):
+    g, _, _ = first_gesture
+    state = client.get("/api/state").json()
+    assert state["t"] == pytest.approx(g.frames[-1].t)
+    assert state["operator_id"] == "1"
+    (body,) = state["bodies"]
+    assert body["id"] == "1" and body["is_operator"] and body["rejected"] is None
+    assert body["phase"] == "idle"  # the arm is down again after the gesture
+    head = body["joints"]["Head"]
+    expected = g.frames[-1].bodies[0].joint("Head").tolist()
+    assert head == pytest.approx(expected, abs=1e-9)  # paper preset: no filter
+    assert set(body["joints"]) >= {"SpineBase", "HandRight", "ThumbRight"}
+
+
+def _bad_frame(t: float) -> dict:
+    obj = frame_objects(gesture(0.0, t0=t).frames[:1])[0]
+    obj["bodies"][0]["joints"]["HandRight"] = [0.1, float("nan"), 2.0]
+    return obj
+
+
+@pytest.mark.parametrize(
+    ("body", "content_type", "status", "kind", "says"),
+    [
+        (b'{"t": 1.0, "bodies": [', "application/json", 422, "frame_format", "malformed JSON"),
+        (b'{"bodies": []}', "application/json", 422, "frame_format", "'t' must be a number"),
+        (
+            b'{"t": 99.0, "bodies": [{"id": "1"}]}',
+            "application/json",
+            422,
+            "frame_format",
+            "bodies[0]: 'joints' must be an object",
+        ),
+        (
+            b'{"t": 99.0, "bodies": [{"id": "1", "joints": {"Nose": [0, 0, 1]}}]}',
+            "application/json",
+            422,
+            "frame_format",
+            "unknown joint 'Nose'",
+        ),
+        (
+            b'{"t": 99.0, "bodies": [{"id": "1", "joints": {"Head": [0, 700, 2000]}}]}',
+            "application/json",
+            422,
+            "frame_format",
+            "wrong units?",
+        ),
+        (b"", "application/json", 422, "frame_format", "empty body"),
+        (b"[1, 2]", "application/json", 422, "frame_format", "frames[0]: a frame must be"),
+    ],
+)
+def test_bad_frames_are_refused_with_what_and_where(
+    first_gesture, client, body, content_type, status, kind, says
+):
+    before = client.get("/api/health").json()["input_errors"]["total"]
+    response = client.post("/api/frames", content=body, headers={"content-type": content_type})
+    assert response.status_code == status, response.text
+    detail = response.json()["detail"]
+    assert detail["error"] == kind
+    assert says in detail["message"]
+    assert client.get("/api/health").json()["input_errors"]["total"] == before + 1
+
+
+def test_a_nan_joint_is_refused_and_nothing_else_is_disturbed(first_gesture, client, server):
+    g, _, _ = first_gesture
+    before = client.get("/api/state").json()
+    health = client.get("/api/health").json()
+    t = g.t_next + 1.0
+    # Python's json would write NaN; the API must catch it wherever it is.
+    body = json.dumps(_bad_frame(t))
+    assert "NaN" in body
+    response = client.post("/api/frames", content=body)
+    assert response.status_code == 422
+    detail = response.json()["detail"]
+    assert detail["where"] == "frame: bodies[0]"
+    assert "joint 'HandRight' has a non-finite coordinate" in detail["message"]
+    after = client.get("/api/state").json()
+    assert after["t"] == before["t"] and after["operator_id"] == before["operator_id"]
+    later = client.get("/api/health").json()
+    assert later["input_errors"]["counts"]["frame_format"] == (
+        health["input_errors"]["counts"].get("frame_format", 0) + 1
+    )
+    assert later["loop_errors"] == 0 and later["running"]
+    # The stream goes on: the next good frame is accepted and processed.
+    good = frame_objects(gesture(0.0, t0=t).frames[:1])[0]
+    assert client.post("/api/frames", json=good).json()["accepted"] == 1
+    server_state = _wait_state_t(client, t)
+    assert server_state["operator_id"] == "1"
+
+
+def _wait_state_t(client: httpx.Client, t: float) -> dict:
+    import time
+
+    deadline = time.monotonic() + WAIT_S
+    while time.monotonic() < deadline:
+        state = client.get("/api/state").json()
+        if state["t"] is not None and math.isclose(state["t"], t):
+            return state
+        time.sleep(0.02)
+    raise AssertionError(f"state never reached t={t}")
+
+
+def test_time_going_backwards_is_refused(first_gesture, client):
+    response = client.post("/api/frames", json={"t": 0.5, "bodies": []})
+    assert response.status_code == 422
+    assert "does not increase" in response.json()["detail"]["message"]
+
+
+def test_oversized_bodies_get_413(first_gesture, client):
+    big = b"[" + b" " * (5 * 1024 * 1024) + b"]"
+    response = client.post("/api/frames", content=big)
+    assert response.status_code == 413
+    assert "over the limit" in response.json()["detail"]["message"]
+    assert client.get("/api/health").json()["input_errors"]["counts"]["too_large"] >= 1
+
+
+def test_json_lines_bodies_name_the_bad_line(first_gesture, client):
+    state = client.get("/api/state").json()
+    t = state["t"] + 10.0
+    lines = [json.dumps({"t": t, "bodies": []}), "{nope", json.dumps({"t": t + 1, "bodies": []})]
+    response = client.post(
+        "/api/frames",
+        content="\n".join(lines).encode(),
+        headers={"content-type": "application/x-ndjson"},
+    )
+    assert response.status_code == 422
+    assert response.json()["detail"]["message"].startswith("line 2: malformed JSON")
+
+
+def test_ws_frames_replies_to_each_message_and_survives_bad_ones(first_gesture, server, client):
+    t = client.get("/api/state").json()["t"] + 20.0
+    with connect(f"{server.ws_url}/ws/frames", proxy=None, open_timeout=WAIT_S) as socket:
+        socket.send(json.dumps({"t": t, "bodies": []}))
+        assert json.loads(socket.recv(timeout=WAIT_S)) == {"accepted": 1, "t": t}
+        socket.send("not json")
+        reply = json.loads(socket.recv(timeout=WAIT_S))
+        assert reply["error"] == "frame_format" and "malformed JSON" in reply["message"]
+        socket.send(json.dumps({"t": t + 1, "bodies": [{"id": "9", "joints": {"Head": [1]}}]}))
+        reply = json.loads(socket.recv(timeout=WAIT_S))
+        assert reply["where"] == "frame: bodies[0]"
+        assert "joint 'Head' must be [x, y, z] numbers" in reply["message"]
+        socket.send(json.dumps({"t": t + 2, "bodies": []}))
+        assert json.loads(socket.recv(timeout=WAIT_S)) == {"accepted": 1, "t": t + 2}
+
+
+def test_health_reports_the_source_and_counters(first_gesture, client):
+    health = client.get("/api/health").json()
+    assert health["status"] == "ok" and health["running"]
+    assert health["source"] == "ingest"
+    assert health["source_status"]["name"] == "ingest"
+    assert health["frames"] >= len(first_gesture[0].frames)
+    assert health["last_event_id"] >= first_gesture[1]["id"]
+    assert health["viser_url"] is None and health["scene"] is None

@@ -1,0 +1,199 @@
+"""The viser scene's content, checked on the server side against a real viser server.
+
+Frames go through the runtime by hand (``process_frame``) and the view draws each snapshot, so
+every number the scene shows can be compared with what the pipeline computed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import viser
+
+from app.config import PointbotConfig, preset_config
+from app.device.ingest import IngestSource
+from app.pipeline.skeleton import NUM_JOINTS, Body, Frame, Joint
+from app.runtime import Runtime
+from app.scene.bodies import MAX_BODIES, OPERATOR, PERSON, REJECTED, pointing_ray
+from app.scene.coords import camera_to_world, map_to_world
+from app.scene.view import SceneView
+from app.sim_link import SimulationLink
+from tests.server_support import gesture
+
+
+@pytest.fixture
+def viser_server():
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    yield server
+    server.stop()
+
+
+def _setup(
+    server: viser.ViserServer, config: PointbotConfig, tmp_path
+) -> tuple[Runtime, SceneView]:
+    runtime = Runtime(
+        config, IngestSource(), SimulationLink(config), source_name="test", recordings_dir=tmp_path
+    )
+    return runtime, SceneView(server, runtime)
+
+
+def _node_names(server: viser.ViserServer) -> set[str]:
+    return set(server.scene._handle_from_node_name)
+
+
+def test_the_scene_has_every_part_once(viser_server, tmp_path):
+    _, view = _setup(viser_server, PointbotConfig(), tmp_path)
+    names = _node_names(viser_server)
+    for name in (
+        "/room/floor",
+        "/room/sensor",
+        "/room/fov",
+        "/people/joints",
+        "/people/bones",
+        "/people/bands",
+        "/people/rays",
+        "/people/floor_hits",
+        "/topview/rose",
+        "/topview/joints",
+        "/topview/lines",
+        "/hallway/walls",
+        "/hallway/goal",
+        "/hallway/robot",
+        "/hallway/trail",
+        "/hallway/wall_hits",
+        "/hallway/arrows",
+    ):
+        assert name in names, name
+    # The hallway's walls are the map's, in world metres.
+    walls = np.asarray(view.runtime.robot.map_json["walls"])
+    expected = map_to_world(walls, z=0.0)
+    np.testing.assert_allclose(view.hallway.wall_segments, expected, atol=1e-9)
+    centres = view.hallway.walls.batched_positions[:, :2]
+    np.testing.assert_allclose(centres, (expected[:, 0, :2] + expected[:, 1, :2]) / 2, atol=1e-5)
+    assert len(centres) == len(walls)
+
+
+def test_a_pointing_gesture_is_drawn_with_its_ray_band_and_top_view(viser_server, tmp_path):
+    runtime, view = _setup(viser_server, preset_config("paper"), tmp_path)
+    nodes_before = _node_names(viser_server)
+    g = gesture(315.0)
+    detected = None
+    for frame in g.frames:
+        events = runtime.process_frame(frame)
+        view.draw(runtime.snapshot)
+        if any(e["type"] == "pointing_started" for e in events):
+            detected = frame
+            break
+    assert detected is not None
+    # Drawing 60 frames created no node: only properties changed.
+    assert _node_names(viser_server) == nodes_before
+
+    snapshot = runtime.snapshot
+    (body,) = snapshot.recognizer.bodies
+    assert body.is_operator and body.phase == "pointing"
+    world = camera_to_world(detected.bodies[0].joints)
+    positions = view.bodies.joints.batched_positions
+    np.testing.assert_allclose(positions[:NUM_JOINTS], world, atol=1e-5)
+    assert (view.bodies.joints.batched_colors[int(Joint.Head)] == OPERATOR).all()
+    # The unused instances are hidden.
+    assert (view.bodies.joints.batched_scales[NUM_JOINTS:] == 0).all()
+    # The pointing (left: heading 315 = NW) hand is inside its band: drawn green.
+    hand = int(Joint.HandLeft)
+    assert tuple(view.bodies.joints.batched_colors[hand]) == (40, 200, 90)
+
+    # The ray starts at the shoulder, passes through the hand, and points at heading 315°.
+    ray = pointing_ray(body, snapshot.config)
+    assert ray is not None
+    start, end = view.bodies.rays.points[0]
+    np.testing.assert_allclose(start, world[int(Joint.ShoulderLeft)], atol=1e-5)
+    direction = end[:2] - start[:2]
+    heading = math.degrees(math.atan2(direction[0], direction[1])) % 360.0
+    assert heading == pytest.approx(body.gesture["heading_deg"], abs=0.01)
+    assert heading == pytest.approx(315.0, abs=0.5)
+    # A horizontal arm never reaches the floor: the marker sits below the ray's end.
+    np.testing.assert_allclose(view.bodies.hits.batched_positions[0][:2], end[:2], atol=1e-5)
+    # The band is at the shoulders' height, 2 × tolerance thick, green while pointing.
+    band_z = view.bodies.bands.batched_positions[:2, 2]
+    np.testing.assert_allclose(
+        band_z, world[[int(Joint.ShoulderLeft), int(Joint.ShoulderRight)], 2]
+    )
+    thickness = view.bodies.bands.batched_scales[:2, 2]
+    np.testing.assert_allclose(thickness, 2 * snapshot.config.detection.tolerance_m, rtol=1e-6)
+    assert tuple(view.bodies.bands.batched_colors[0]) == (40, 200, 90)
+    # The top view shows the same vector P the recognizer computed.
+    assert view.topview.direction == pytest.approx(tuple(body.gesture["direction"]))
+    assert "NW" in view.topview.readout.text
+
+
+def test_the_robot_and_its_trail_follow_the_simulation(viser_server, tmp_path):
+    runtime, view = _setup(viser_server, preset_config("paper"), tmp_path)
+    sim = runtime.robot.sim
+    sim.command(90.0, 3.0)
+    t = 0.0
+    for _ in range(60):
+        runtime.process_frame(Frame(t))
+        t += 1 / 30
+    view.draw(runtime.snapshot)
+    pose = sim.pose
+    np.testing.assert_allclose(
+        view.hallway.robot.position, map_to_world(np.array([pose.x, pose.y]), z=0.06), atol=1e-6
+    )
+    assert pose.x > sim.map.start[0] + 4.0  # it drove east
+    trail = view.hallway.trail.points
+    drawn = trail[np.linalg.norm(trail[:, 1] - trail[:, 0], axis=1) > 0]
+    assert len(drawn) == len(sim.trail) - 1
+    np.testing.assert_allclose(drawn[0, 0, :2], map_to_world(np.asarray(sim.trail[0]))[:2])
+    # The command arrow points east.
+    arrow = view.hallway.arrows.points[1]
+    assert arrow[1, 0] > arrow[0, 0] and arrow[1, 1] == pytest.approx(arrow[0, 1])
+
+
+def _standing(body_id: str, x: float, z: float = 2.5) -> Body:
+    g = gesture(0.0, body_id=body_id)
+    joints = g.frames[0].bodies[0].joints + np.array([x, 0.0, z - 2.0])
+    return Body.from_arrays(body_id, joints)
+
+
+def test_many_people_noise_and_capacity(viser_server, tmp_path):
+    runtime, view = _setup(viser_server, PointbotConfig(), tmp_path)
+    bodies = [_standing(str(i), x=-2.0 + 0.5 * i) for i in range(MAX_BODIES + 2)]
+    noise = Body.from_arrays("noise", np.random.default_rng(0).uniform(-0.1, 0.1, (25, 3)) + 2.0)
+    runtime.process_frame(Frame(0.0, (*bodies, noise)))
+    view.draw(runtime.snapshot)
+    assert view.bodies.drawn == MAX_BODIES and view.bodies.hidden == 3
+    colors = view.bodies.joints.batched_colors.reshape(MAX_BODIES, NUM_JOINTS, 3)
+    heads = colors[:, int(Joint.Head)]
+    rejected_rows = [i for i in range(MAX_BODIES) if (heads[i] == REJECTED).all()]
+    person_rows = [i for i in range(MAX_BODIES) if (heads[i] == PERSON).all()]
+    # No operator yet: plausible people are drawn blue, noise red (sorted last, maybe cut).
+    assert len(person_rows) + len(rejected_rows) == MAX_BODIES
+    assert len(person_rows) >= MAX_BODIES - 1
+    stats = view.stats()
+    assert stats["bodies_hidden"] == 3 and stats["errors"] == 0
+
+
+def test_inferred_joints_are_dimmed(viser_server, tmp_path):
+    runtime, view = _setup(viser_server, preset_config("paper"), tmp_path)
+    body = _standing("1", x=0.0)
+    tracking = body.tracking.copy()
+    tracking[int(Joint.KneeLeft)] = 1
+    runtime.process_frame(Frame(0.0, (Body.from_arrays("1", body.joints, tracking),)))
+    view.draw(runtime.snapshot)
+    opacities = view.bodies.joints.batched_opacities
+    assert opacities[int(Joint.KneeLeft)] == pytest.approx(0.3)
+    assert opacities[int(Joint.KneeRight)] == pytest.approx(1.0)
+
+
+def test_the_sensor_yaw_turns_the_room_and_the_people(viser_server, tmp_path):
+    runtime, view = _setup(viser_server, preset_config("paper"), tmp_path)
+    runtime.patch_config({"sensor": {"yaw_deg": 90.0}})
+    body = _standing("1", x=0.0, z=2.0)
+    runtime.process_frame(Frame(0.0, (body,)))
+    view.draw(runtime.snapshot)
+    spine = view.bodies.joints.batched_positions[int(Joint.SpineBase)]
+    # Facing west (yaw 90: the view axis points at heading 270), a person 2 m in front is west.
+    assert spine[0] == pytest.approx(-2.0, abs=0.05) and spine[1] == pytest.approx(0.0, abs=0.05)
+    forward = view.room.sensor.wxyz
+    assert view.room.yaw == 90.0 and not np.allclose(forward, (1, 0, 0, 0))
