@@ -55,8 +55,10 @@ def test_scripted_speeds_are_recognised() -> None:
 
 
 @pytest.mark.parametrize("name", POINTING_SCENARIOS)
-def test_with_the_sensor_model_every_gesture_is_still_caught(name: str) -> None:
-    scenario = make_scenario(name, noise=SensorNoise(), seed=11)
+@pytest.mark.parametrize("smoothed", [False, True])
+def test_with_the_sensor_model_every_gesture_is_still_caught(name: str, smoothed: bool) -> None:
+    noise = SensorNoise.kinect_smoothed() if smoothed else SensorNoise()
+    scenario = make_scenario(name, noise=noise, seed=11)
     started = started_events(scenario, "robust")
     assert len(started) == len(scenario.truth)
     for event, truth in zip(started, scenario.truth, strict=True):

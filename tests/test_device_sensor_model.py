@@ -14,6 +14,7 @@ from app.device.jitter import (
 )
 from app.device.synthetic import SensorModel, SensorNoise, SyntheticPerson
 from app.device.synthetic.person import frame_times
+from app.device.synthetic.sensor_model import MEASURED_JITTER_M, MEASURED_JITTER_SMOOTHING
 from app.pipeline.skeleton import INFERRED, Frame
 
 
@@ -28,6 +29,7 @@ def test_measured_jitter_matches_the_configuration() -> None:
     noise = SensorNoise(
         jitter_m={"torso": 0.001, "head": 0.002, "elbows": 0.003, "hands": 0.005,
                   "fingers": 0.008, "legs": 0.0015},
+        jitter_smoothing=MEASURED_JITTER_SMOOTHING,
         inferred_fraction={g: 0.0 for g in JOINT_GROUPS},
         drop_prob=0.0,
     )  # fmt: skip
@@ -53,10 +55,11 @@ def test_white_noise_shows_the_white_autocorrelation() -> None:
     assert ma1_from_d2_lag1(ma1_d2_lag1(0.37)) == pytest.approx(0.37)
 
 
-def test_default_noise_reproduces_the_ntu_measurement() -> None:
-    frames = list(SensorModel(SensorNoise(), seed=2).apply_all(static_frames()))
+@pytest.mark.parametrize("noise", [SensorNoise(), SensorNoise.kinect_smoothed()])
+def test_default_noise_reproduces_the_ntu_measurement(noise: SensorNoise) -> None:
+    frames = list(SensorModel(noise, seed=2).apply_all(static_frames()))
     report = measure_jitter(frames)
-    for group, sigma in SensorNoise().jitter_m.items():
+    for group, sigma in MEASURED_JITTER_M.items():
         assert report.sigma_m[group] == pytest.approx(sigma, rel=0.08), group
 
 

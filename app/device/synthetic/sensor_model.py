@@ -3,8 +3,9 @@
 What it adds, all drawn from one seeded numpy Generator so a scenario renders identically every
 time:
 
-- **jitter**: Gaussian noise per joint and axis, with a size per joint group, smoothed like the
-  Kinect SDK's output (moving-average noise e[t] + a·e[t−1]). The defaults (size and smoothing)
+- **jitter**: Gaussian noise per joint and axis, with a size per joint group, optionally smoothed
+  like the Kinect SDK's output (moving-average noise e[t] + a·e[t−1];
+  :meth:`SensorNoise.kinect_smoothed`). The defaults (size, and the smoothing when enabled)
   are what :func:`app.device.jitter.measure_jitter` finds on the five NTU RGB+D samples
   (docs/device.md), so the synthetic data is as noisy as real Kinect v2 data *by the same
   estimator*;
@@ -65,7 +66,8 @@ def _default_jitter() -> dict[str, float]:
 
 
 def _default_smoothing() -> dict[str, float]:
-    return dict(MEASURED_JITTER_SMOOTHING)
+    # White by default for now (see SensorNoise.kinect_smoothed); the measured values are ready.
+    return {g: 0.0 for g in JOINT_GROUPS}
 
 
 def _clear_view_inferred() -> dict[str, float]:
@@ -79,7 +81,8 @@ class SensorNoise:
 
     #: Per-axis jitter σ (m) per group, as the second-difference estimator measures it.
     jitter_m: dict[str, float] = field(default_factory=_default_jitter)
-    #: Moving-average coefficient a in [0, 1] per group (0: white noise).
+    #: Moving-average coefficient a in [0, 1] per group (0: white noise, the default for now;
+    #: MEASURED_JITTER_SMOOTHING is what the NTU samples show).
     jitter_smoothing: dict[str, float] = field(default_factory=_default_smoothing)
     bias_m: float = 0.01
     inferred_fraction: dict[str, float] = field(default_factory=_clear_view_inferred)
@@ -106,9 +109,18 @@ class SensorNoise:
         )
 
     @classmethod
+    def kinect_smoothed(cls) -> SensorNoise:
+        """The default, with the jitter smoothed in time as measured on the NTU samples."""
+        return cls(jitter_smoothing=dict(MEASURED_JITTER_SMOOTHING))
+
+    @classmethod
     def ntu(cls) -> SensorNoise:
-        """Jitter and inferred rates as measured on the NTU samples (occlusion-heavy actions)."""
-        return cls(inferred_fraction=dict(MEASURED_INFERRED_FRACTION))
+        """Everything as measured on the NTU samples: smoothed jitter, occlusion-heavy inferred
+        rates."""
+        return cls(
+            jitter_smoothing=dict(MEASURED_JITTER_SMOOTHING),
+            inferred_fraction=dict(MEASURED_INFERRED_FRACTION),
+        )
 
     def scaled(self, factor: float) -> SensorNoise:
         """Jitter, bias and inferred error multiplied by ``factor`` (for sweeps)."""
@@ -176,15 +188,18 @@ class SensorModel:
         if body.id not in self._bias:
             self._bias[body.id] = rng.normal(0.0, noise.bias_m, (NUM_JOINTS, 3))
             self._inferred[body.id] = np.zeros(NUM_JOINTS, bool)
-            self._previous_e[body.id] = rng.normal(0.0, 1.0, (NUM_JOINTS, 3))
+            if self._smoothing.any():  # white noise keeps the random stream of earlier versions
+                self._previous_e[body.id] = rng.normal(0.0, 1.0, (NUM_JOINTS, 3))
         inferred = self._inferred[body.id]
         u = rng.random(NUM_JOINTS)
         inferred[:] = np.where(inferred, u >= self._p_leave, u < self._p_enter)
         joints = body.joints + self._bias[body.id]
         e = rng.normal(0.0, 1.0, (NUM_JOINTS, 3))
-        smoothed = e + self._smoothing[:, None] * self._previous_e[body.id]
-        self._previous_e[body.id] = e
-        joints = joints + smoothed * self._sigma[:, None]
+        if body.id in self._previous_e:
+            smoothed = e + self._smoothing[:, None] * self._previous_e[body.id]
+            self._previous_e[body.id] = e
+            e = smoothed
+        joints = joints + e * self._sigma[:, None]
         if noise.inferred_error_m > 0:
             extra = rng.normal(0.0, noise.inferred_error_m, (NUM_JOINTS, 3))
             joints = joints + extra * inferred[:, None]
