@@ -6,8 +6,16 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
-from app.robot_sim.geometry import angle_diff, cast_rays, heading_vector, sweep_disk
+from app.robot_sim.geometry import (
+    angle_diff,
+    cast_rays,
+    distances_to_walls,
+    heading_vector,
+    sweep_disk,
+)
 from app.robot_sim.kinematics import CONTACT_BACKOFF, Pose, move, turn_toward
 
 # A vertical wall x = 5 from y = -2 to y = 2.
@@ -109,3 +117,33 @@ def test_turn_rate_limits_rotation_and_the_robot_turns_before_driving() -> None:
     # With a tolerance it drives the arc once within it.
     arc = move(Pose(0.0, 0.0, 80.0), 90.0, 1.0, 0.01, walls, 1.0, 100.0, 20.0).pose
     assert arc.heading_deg == pytest.approx(81.0) and arc.x > 0.0
+
+
+coordinate = st.floats(-20.0, 20.0, allow_nan=False)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    a=st.tuples(coordinate, coordinate),
+    b=st.tuples(coordinate, coordinate),
+    start=st.tuples(coordinate, coordinate),
+    motion=st.tuples(st.floats(-200.0, 200.0), st.floats(-200.0, 200.0)),
+    radius=st.floats(0.1, 3.0),
+)
+def test_sweep_never_passes_through_a_wall(a, b, start, motion, radius) -> None:
+    """Property: the disk's centre stays at least ``radius`` from the wall up to the contact,
+    and at the contact it is exactly ``radius`` away from the reported point."""
+    wall = np.array([[a, b]], dtype=float)
+    start_arr, motion_arr = np.array(start), np.array(motion)
+    assume(np.hypot(*(wall[0, 1] - wall[0, 0])) > 1e-3)
+    assume(distances_to_walls(start_arr, wall)[0] > radius + 1e-6)
+    contact = sweep_disk(start_arr, motion_arr, radius, wall)
+    end = 1.0 if contact is None else contact.fraction
+    points = start_arr + np.linspace(0.0, end, 2000)[:, None] * motion_arr
+    ab = wall[0, 1] - wall[0, 0]
+    u = np.clip((points - wall[0, 0]) @ ab / (ab @ ab), 0.0, 1.0)
+    gaps = np.hypot(*(points - wall[0, 0] - u[:, None] * ab).T)
+    assert gaps.min() >= radius - 1e-7
+    if contact is not None:
+        assert np.hypot(*(contact.center - contact.point)) == pytest.approx(radius, abs=1e-7)
+        assert distances_to_walls(contact.center, wall)[0] == pytest.approx(radius, abs=1e-7)
