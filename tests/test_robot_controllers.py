@@ -152,3 +152,12 @@ def test_feedback_works_on_another_map() -> None:
     assert sim.goal_reached and sim.wall_hits == 0
     assert np.array(waits) == pytest.approx(np.array([[30.0, 0.0], [30.0, 30.0]]), abs=1e-6)
     assert gap >= 2.5 - 1e-9
+
+
+def test_feedback_follows_diagonal_corridors() -> None:
+    """Nothing assumes walls along the axes: a 45° corridor, a right-angle turn, pointing 7° off."""
+    ridge = parse_map({"corridor_width": 6.0, "path": [[0, 0], [20, 20], [40, 0]]})
+    sim, waits, gap = run_feedback(ridge, [45.0 + 7.0, 135.0 - 7.0])
+    assert sim.goal_reached and sim.wall_hits == 0
+    assert np.array(waits) == pytest.approx(np.array([[20.0, 20.0]]), abs=1e-6)
+    assert gap == pytest.approx(1.5, abs=1e-6)
