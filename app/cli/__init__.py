@@ -15,7 +15,6 @@ app = typer.Typer(
 )
 
 
-
 @app.callback()
 def _root() -> None:
     """Steer a robot by pointing: recognise 3D pointing gestures from body skeletons."""
