@@ -60,9 +60,10 @@ def test_every_body_size_points_at_the_papers_directions(heading: float) -> None
             # A child's 0.45 m arm turns the sensor's 1 cm joint bias into up to ~5°.
             assert errors[-1] < 6.0, (name, seed, event["heading_deg"])
             assert event["arm"] == gesture.truth.arm
-            # Noise can move the band entry by a frame either way; inferred frames delay it.
+            # Noise can move the band entry by a frame either way, timestamps jitter by up to
+            # 10 ms, and inferred frames delay the start.
             delay = event["t"] - gesture.truth.t_band_enter_frame
-            assert 1.0 - 1 / 30 - 1e-6 <= delay <= 1.0 + 5 / 30, (name, seed, delay)
+            assert 1.0 - 1 / 30 - 0.01 <= delay <= 1.0 + 5 / 30, (name, seed, delay)
     assert sum(errors) / len(errors) < 3.0
 
 

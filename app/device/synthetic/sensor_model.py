@@ -66,8 +66,8 @@ def _default_jitter() -> dict[str, float]:
 
 
 def _default_smoothing() -> dict[str, float]:
-    # White by default for now (see SensorNoise.kinect_smoothed); the measured values are ready.
-    return {g: 0.0 for g in JOINT_GROUPS}
+    # Kinect's skeleton jitter is not white: the NTU samples show it smoothed in time.
+    return dict(MEASURED_JITTER_SMOOTHING)
 
 
 def _clear_view_inferred() -> dict[str, float]:
@@ -81,8 +81,8 @@ class SensorNoise:
 
     #: Per-axis jitter σ (m) per group, as the second-difference estimator measures it.
     jitter_m: dict[str, float] = field(default_factory=_default_jitter)
-    #: Moving-average coefficient a in [0, 1] per group (0: white noise, the default for now;
-    #: MEASURED_JITTER_SMOOTHING is what the NTU samples show).
+    #: Moving-average coefficient a in [0, 1] per group (0: white noise); the default is
+    #: MEASURED_JITTER_SMOOTHING, what the NTU samples show.
     jitter_smoothing: dict[str, float] = field(default_factory=_default_smoothing)
     bias_m: float = 0.01
     inferred_fraction: dict[str, float] = field(default_factory=_clear_view_inferred)
@@ -110,8 +110,13 @@ class SensorNoise:
 
     @classmethod
     def kinect_smoothed(cls) -> SensorNoise:
-        """The default, with the jitter smoothed in time as measured on the NTU samples."""
+        """The default: the jitter smoothed in time as measured on the NTU samples."""
         return cls(jitter_smoothing=dict(MEASURED_JITTER_SMOOTHING))
+
+    @classmethod
+    def white(cls) -> SensorNoise:
+        """The default's jitter sizes, but white (independent from frame to frame)."""
+        return cls(jitter_smoothing={g: 0.0 for g in JOINT_GROUPS})
 
     @classmethod
     def ntu(cls) -> SensorNoise:
