@@ -113,6 +113,13 @@ class DetectionConfig(_Section):
         description="A live gesture survives the arm's joints being "
         "untracked for this long (s) before it ends with reason 'tracking_lost'.",
     )
+    settle_speed_mps: float = Field(
+        0.25,
+        ge=0.0,
+        le=10.0,
+        description="A live gesture emits no updates while the pointing hand moves up or down "
+        "faster than this (m/s): the arm is being lowered, so its direction is not meant.",
+    )
     update_heading_deg: float = Field(
         2.0,
         ge=0.0,

@@ -76,3 +76,17 @@ def test_clean_gestures_are_detected_within_one_frame_of_the_hold() -> None:
             assert angular_error(event["heading_deg"], heading) < 0.5
             delay = event["t"] - gesture.truth.expected_detection_t(hold_s=1.0)
             assert 0.0 <= delay + 1e-9 <= slack, (preset, heading, delay)
+
+
+@pytest.mark.parametrize("heading", [0.0, 90.0, 315.0])
+def test_lowering_the_arms_emits_no_updates(heading: float) -> None:
+    # Both arms come down together at the end; nothing in between is a command.
+    operator = VirtualOperator(SyntheticPerson(), noise=SensorNoise(), seed=1)
+    gesture = operator.point(heading, t0=0.0, speed_hand_height_m=0.3)
+    rec = Recognizer(preset_config("robust"))
+    events = [e for f in gesture.frames for e in rec.process(f) if e["type"] != "operator_changed"]
+    assert [e["type"] for e in events] == ["pointing_started", "pointing_ended"]
+    started, ended = events
+    assert ended["reason"] == "hand_lowered"
+    assert angular_error(ended["heading_deg"], started["heading_deg"]) < 1.0
+    assert ended["speed"] == pytest.approx(started["speed"], abs=0.05)

@@ -150,6 +150,8 @@ class PointingDetector:
     readings: dict[Side, ArmReading] = field(default_factory=dict)
     _missing_since: float | None = None
     _implausible_since: float | None = None
+    _last_dy: float | None = None
+    _last_t: float = 0.0
 
     def hold_progress(self, t: float, hold_s: float) -> float:
         """How far (0..1) the most advanced hold is; 1 while pointing."""
@@ -267,6 +269,7 @@ class PointingDetector:
         )
         self.gesture, self.phase = gesture, "pointing"
         self._missing_since = self._implausible_since = None
+        self._last_dy, self._last_t = reading.dy, t
         return Transition("started", gesture)
 
     def _continue(
@@ -294,6 +297,16 @@ class PointingDetector:
             return self.end("hand_lowered")
         if det.require_extension and reading.extension < det.min_extension - _EXTENSION_HYSTERESIS:
             return self.end("arm_bent")
+        previous_dy, previous_t = self._last_dy, self._last_t
+        self._last_dy, self._last_t = reading.dy, t
+        if abs(reading.dy) > det.tolerance_m:
+            # Inside the hysteresis margin the hand is on its way out: hold the last values.
+            return None
+        if previous_dy is not None and t > previous_t:
+            if abs(reading.dy - previous_dy) / (t - previous_t) > det.settle_speed_mps:
+                # The arm is being raised or lowered: its direction is not what the user means,
+                # and the speed hand usually drops with it.
+                return None
         gesture.direction = reading.direction
         gesture.heading_deg = heading_deg(reading.direction, config.sensor.yaw_deg)
         gesture.speed = speed
