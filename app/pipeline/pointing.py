@@ -302,11 +302,15 @@ class PointingDetector:
         if abs(reading.dy) > det.tolerance_m:
             # Inside the hysteresis margin the hand is on its way out: hold the last values.
             return None
-        if previous_dy is not None and t > previous_t:
-            if abs(reading.dy - previous_dy) / (t - previous_t) > det.settle_speed_mps:
-                # The arm is being raised or lowered: its direction is not what the user means,
-                # and the speed hand usually drops with it.
-                return None
+        moving = (
+            previous_dy is not None
+            and t > previous_t
+            and abs(reading.dy - previous_dy) / (t - previous_t) > det.settle_speed_mps
+        )
+        if moving:
+            # The arm is being raised or lowered: its direction is not what the user means, and
+            # the speed hand usually drops with it.
+            return None
         gesture.direction = reading.direction
         gesture.heading_deg = heading_deg(reading.direction, config.sensor.yaw_deg)
         gesture.speed = speed
