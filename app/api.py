@@ -230,6 +230,8 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
     api.state.api_url = None
     api.state.ws_dropped = 0
     api.state.scene_stats = None
+    api.state.ws_closers = set()
+    api.state.ws_ingest = set()
 
     # ---- status ------------------------------------------------------------------------------
 
@@ -322,6 +324,9 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
                 loop.call_soon_threadsafe(put)
 
         unsubscribe = runtime.bus.subscribe(push)
+        closers = api.state.ws_closers
+        closer = (loop, queue)
+        closers.add(closer)
         sent = 0
         try:
             if since is not None:
@@ -330,6 +335,9 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
                     sent = record["id"]
             while True:
                 record = await queue.get()
+                if record is _SHUTDOWN:
+                    await socket.close(1001)
+                    break
                 if record["id"] <= sent:
                     continue
                 await socket.send_text(json.dumps(record))
@@ -338,6 +346,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             pass
         finally:
             unsubscribe()
+            closers.discard(closer)
 
     # ---- config ------------------------------------------------------------------------------
 
@@ -458,6 +467,8 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             )
             await socket.close(1008)
             return
+        entry = (asyncio.get_running_loop(), socket)
+        api.state.ws_ingest.add(entry)
         try:
             while True:
                 message = await socket.receive()
@@ -471,6 +482,8 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
                 await socket.send_text(json.dumps(_ingest_message(runtime, data)))
         except (WebSocketDisconnect, RuntimeError):
             pass
+        finally:
+            api.state.ws_ingest.discard(entry)
 
     # ---- robot -------------------------------------------------------------------------------
 
@@ -543,6 +556,31 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             )
 
     return api
+
+
+_SHUTDOWN: Any = {"id": -1, "type": "shutdown"}
+
+
+def close_event_sockets(api: FastAPI) -> None:
+    """Asks every ``/ws/events`` handler to close its socket (1001, going away), from any
+    thread, so a shutdown does not wait for clients that would never hang up."""
+
+    def put(queue: asyncio.Queue[Any]) -> None:
+        if queue.full():
+            queue.get_nowait()
+        queue.put_nowait(_SHUTDOWN)
+
+    for loop, queue in list(api.state.ws_closers):
+        with contextlib.suppress(RuntimeError):
+            loop.call_soon_threadsafe(put, queue)
+    for loop, socket in list(api.state.ws_ingest):
+        with contextlib.suppress(RuntimeError):
+            asyncio.run_coroutine_threadsafe(_close_quietly(socket), loop)
+
+
+async def _close_quietly(socket: WebSocket) -> None:
+    with contextlib.suppress(Exception):
+        await socket.close(1001)
 
 
 def _ingest_message(runtime: Runtime, data: str) -> dict[str, Any]:

@@ -3,9 +3,11 @@
 This is the server's adapter over issue 3's synthetic humans and issue 4's
 :class:`~app.robot_sim.operator.HallwayOperator`: in ``auto`` mode the operator watches the
 simulated robot and points at the hallway's next corner (its skeleton frames go through the real
-recognizer); the GUI's source controls switch to ``manual`` mode, where a button performs one
-gesture at the chosen heading, arm and speed-hand height. Passers-by walk through the view (the
-recognizer must ignore them) and the sensor noise can be turned up, both live.
+recognizer); the GUI's source controls switch to ``manual`` mode, where issue 3's
+:class:`~app.device.synthetic.live.LiveSyntheticSource` person performs what the controls say:
+one gesture, or pointing held while the heading, arm and speed-hand sliders move the arms live,
+or an everyday action that is not pointing. Passers-by walk through the view (the recognizer
+must ignore them) and the sensor noise can be turned up, both live, in either mode.
 
 Frames come on the ``k / fps`` grid, paced in real time by :class:`~app.device.source.PulledSource`
 (or as fast as asked for with ``realtime=False``, for tests and benchmarks). All generation
@@ -30,9 +32,10 @@ from app.device.synthetic import (
     SensorModel,
     SensorNoise,
     SyntheticPerson,
-    VirtualOperator,
     Walk,
 )
+from app.device.synthetic.live import LiveSyntheticSource
+from app.device.synthetic.operator import natural_arm
 from app.pipeline.skeleton import Body, Frame
 from app.robot_sim.operator import HallwayOperator
 from app.robot_sim.simulation import Simulation
@@ -73,8 +76,11 @@ class DemoSource(PulledSource):
         self._rng = np.random.default_rng(seed)
         self._guide: HallwayOperator | None = None
         self._guide_sim_t = -math.inf
-        self._manual = VirtualOperator(fps=fps, tolerance_m=self.config.detection.tolerance_m)
-        self._manual_queue: deque[Frame] = deque()
+        # The manual person: issue 3's live source, stepped by this one (its noise off: the
+        # sensor model here applies to every body, with a level instead of on/off).
+        self._manual = LiveSyntheticSource(fps=fps, noise=False, seed=seed, realtime=False)
+        self._manual.start()
+        self.holding = False
         self._passers: list[tuple[SyntheticPerson, Walk, float]] = []
         self._passer_count = 0
         self.gestures = 0
@@ -86,8 +92,10 @@ class DemoSource(PulledSource):
     # ---- controls (any thread) ---------------------------------------------------------------
 
     def control(self, action: str, value: Any = None) -> None:
-        """Queues one control for the next frame: ``mode``, ``point``, ``passer_by``, ``noise``,
-        ``heading``, ``arm``, ``speed_hand``."""
+        """Queues one control for the next frame: ``mode`` (auto/manual), ``point`` (one
+        gesture), ``hold`` (True: keep pointing), ``heading``, ``arm`` (auto/left/right),
+        ``speed_hand`` (H, m), ``action`` (an everyday action's kind), ``passer_by``, ``noise``
+        (level, 0 = perfect)."""
         with self._controls_lock:
             self._controls.append((action, value))
 
@@ -126,9 +134,9 @@ class DemoSource(PulledSource):
                 self._guide = HallwayOperator(self.sim, self.config, self._rng)
             self._guide_sim_t = self.sim.t
             return self._guide.frame(t)
-        if self._manual_queue:
-            return self._manual_queue.popleft()
-        return self._manual.idle(1.0 / self.fps, t)[0]
+        frame = self._manual.read()
+        assert frame is not None  # a non-realtime live source always has a next frame
+        return frame
 
     def _passer_bodies(self, t: float) -> list[Body]:
         bodies = []
@@ -147,35 +155,49 @@ class DemoSource(PulledSource):
         for action, value in controls:
             if action == "mode":
                 self.mode = "auto" if value == "auto" and self.sim is not None else "manual"
-                self._manual_queue.clear()
                 self._guide = None
+                if self.mode == "auto" and self.holding:
+                    self._manual.stop_pointing()
+                    self.holding = False
             elif action == "heading":
                 self.heading_deg = float(value) % 360.0
+                self._manual.set_heading(self.heading_deg)
+                self._update_arm()
             elif action == "arm":
                 self.arm = value if value in ("left", "right") else "auto"
+                self._update_arm()
             elif action == "speed_hand":
                 self.speed_hand_m = float(value)
+                self._manual.set_speed_hand_height(self.speed_hand_m)
             elif action == "point":
-                self._start_manual_gesture()
+                self._manual_mode()
+                self._manual.trigger_gesture(hold_s=max(2.0, self.config.detection.hold_s + 1.0))
+                self.gestures += 1
+            elif action == "hold":
+                self._manual_mode()
+                self.holding = bool(value)
+                if self.holding:
+                    self._manual.start_pointing()
+                    self.gestures += 1
+                else:
+                    self._manual.stop_pointing()
+            elif action == "action":
+                self._manual_mode()
+                self.holding = False
+                self._manual.perform_action(str(value))
             elif action == "passer_by" and len(self._passers) < MAX_PASSERS:
                 self._add_passer()
             elif action == "noise":
                 self.noise_level = max(0.0, float(value))
                 self._sensor = self._make_sensor(self.noise_level)
 
-    def _start_manual_gesture(self) -> None:
+    def _manual_mode(self) -> None:
         self.mode = "manual"
         self._guide = None
-        t0 = self._k / self.fps
-        rendered = self._manual.point(
-            self.heading_deg,
-            t0=t0,
-            arm=None if self.arm == "auto" else self.arm,
-            speed_hand_height_m=self.speed_hand_m,
-            hold_s=max(1.8, self.config.detection.hold_s + 0.8),
-        )
-        self._manual_queue = deque(rendered.frames)
-        self.gestures += 1
+
+    def _update_arm(self) -> None:
+        arm = self.arm if self.arm != "auto" else natural_arm(self.heading_deg)
+        self._manual.set_arm(arm)
 
     def _add_passer(self) -> None:
         self._passer_count += 1
@@ -199,6 +221,7 @@ class DemoSource(PulledSource):
             "noise": self.noise_level,
             "passers_by": len(self._passers),
             "manual_gestures": self.gestures,
+            "holding": self.holding,
             "heading_deg": self.heading_deg,
             "arm": self.arm,
             "speed_hand_m": self.speed_hand_m,

@@ -171,16 +171,16 @@ class Stats:
     restarts: int = 0
     """Times the stream's t went backwards (a replay looping) and the recognizer was reset."""
     _last_arrival: float | None = None
+    _arrivals: deque[float] = field(default_factory=lambda: deque(maxlen=31))
+    """Wall times of the last frames: the rate over them (a mean of instantaneous rates would
+    overstate a bursty stream)."""
 
     def frame_arrived(self, recognizer_s: float) -> None:
         now = time.perf_counter()
-        if self._last_arrival is not None:
-            interval = now - self._last_arrival
-            if interval > 0:
-                rate = 1.0 / interval
-                self.frame_rate_hz = (
-                    rate if self.frame_rate_hz == 0 else 0.9 * self.frame_rate_hz + 0.1 * rate
-                )
+        self._arrivals.append(now)
+        if len(self._arrivals) >= 2:
+            span = self._arrivals[-1] - self._arrivals[0]
+            self.frame_rate_hz = (len(self._arrivals) - 1) / span if span > 0 else 0.0
         self._last_arrival = now
         ms = recognizer_s * 1000.0
         self.recognizer_ms = ms if self.frames == 0 else 0.9 * self.recognizer_ms + 0.1 * ms

@@ -27,7 +27,7 @@ from typing import Any
 import uvicorn
 from fastapi import FastAPI
 
-from app.api import create_api
+from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.demo_source import DemoSource, demo_restart_hook
 from app.device.source import open_source
@@ -123,6 +123,7 @@ class RunningServer:
             return
         self._stopped = True
         deadline = time.monotonic() + timeout
+        close_event_sockets(self.api)
         if self._uvicorn is not None:
             self._uvicorn.should_exit = True
         if self.scene is not None:

@@ -34,11 +34,15 @@ class EventSocket:
     def __init__(self, url: str) -> None:
         self.socket = connect(url, open_timeout=WAIT_S, proxy=None)
         self.events: list[dict[str, Any]] = []
+        self._cursor = 0
 
     def wait_for(
         self, predicate: Callable[[dict[str, Any]], bool], timeout: float = WAIT_S
     ) -> dict[str, Any]:
-        for event in self.events:
+        # Only events after the previous match count: waits read the stream in order.
+        while self._cursor < len(self.events):
+            event = self.events[self._cursor]
+            self._cursor += 1
             if predicate(event):
                 return event
         deadline = time.monotonic() + timeout
@@ -49,6 +53,7 @@ class EventSocket:
                 break
             event = json.loads(message)
             self.events.append(event)
+            self._cursor = len(self.events)
             if predicate(event):
                 return event
         kinds = [e.get("type") for e in self.events]

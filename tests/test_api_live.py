@@ -33,6 +33,7 @@ def client(server):
 
 def test_a_gesture_of_the_synthetic_person_yields_pointing_started_on_the_socket(server):
     source = server.runtime.source
+    source.set_mode("manual")  # the virtual operator stops guiding the robot
     with EventSocket(f"{server.ws_url}/ws/events") as events:
         source.control("heading", 270.0)
         source.control("arm", "left")
@@ -46,9 +47,32 @@ def test_a_gesture_of_the_synthetic_person_yields_pointing_started_on_the_socket
     assert started["detection_s"] >= 1.0
 
 
+def test_held_pointing_follows_the_heading_slider_and_steers_the_robot(server, client):
+    source = server.runtime.source
+    # Steering by pointing_updated is a robot option (off: the paper's robot).
+    client.patch("/api/config", json={"robot": {"follow_updates": True}})
+    client.post("/api/robot/reset")
+    with EventSocket(f"{server.ws_url}/ws/events") as events:
+        source.control("arm", "auto")
+        source.control("heading", 0.0)
+        source.control("hold", True)
+        events.wait_for(lambda e: e["type"] == "pointing_started" and e["compass"] == "N")
+        source.control("heading", 45.0)
+        updated = events.wait_for(
+            lambda e: e["type"] == "pointing_updated" and 40.0 < e["heading_deg"] < 60.0
+        )
+        source.control("hold", False)
+        ended = events.wait_for(lambda e: e["type"] == "pointing_ended")
+    assert updated["compass"] == "NE" and updated["arm"] == "right"
+    assert ended["t"] > updated["t"]
+    robot = client.get("/api/robot").json()
+    assert robot["metrics"]["gestures"] >= 1 and robot["metrics"]["commands"] >= 2
+
+
 def test_config_round_trip_reaches_the_recognizer(server, client):
     config = client.get("/api/config").json()
-    assert config == PointbotConfig().model_dump()
+    assert config == server.runtime.config.model_dump()
+    assert PointbotConfig.model_validate(config).detection.hold_s == 1.0
     response = client.patch("/api/config", json={"detection": {"hold_s": 0.6}})
     assert response.status_code == 200
     assert response.json()["detection"]["hold_s"] == 0.6

@@ -155,9 +155,8 @@ def test_landing_page_links_to_the_real_viser_port_and_shows_live_events(browser
         assert link.get_attribute("href").rstrip("/") == server.viser_url
         page.locator("#ws-state", has_text="live").wait_for(timeout=WAIT_S * 1000)
         server.runtime.patch_config({"speed": {"v_max": 7.0}}, origin="test")
-        page.locator("#events li.config_changed").first.wait_for(timeout=WAIT_S * 1000)
-        assert (
-            "config_changed (test)" in page.locator("#events li.config_changed").first.inner_text()
-        )
+        mine = page.locator("#events li.config_changed", has_text="config_changed (test)")
+        mine.wait_for(timeout=WAIT_S * 1000)
+        assert mine.count() == 1
     finally:
         page.close()

@@ -24,6 +24,7 @@ from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
+from app.device.synthetic import ACTION_KINDS
 from app.runtime import Runtime, Snapshot, nest
 
 log = logging.getLogger("pointbot.scene")
@@ -228,6 +229,16 @@ class PointbotGui:
                 hint="The other hand's height minus the head's (equation 2).",
             )  # fmt: skip
             point = gui.add_button("Point", icon=viser.Icon.HAND_FINGER)
+            hold = gui.add_checkbox(
+                "Keep pointing", False,
+                hint="Hold the arm up; move the heading and speed-hand sliders to steer live.",
+            )  # fmt: skip
+            action = gui.add_dropdown(
+                "Not pointing", ACTION_KINDS, initial_value=ACTION_KINDS[0],
+                hint="Everyday actions that bring a hand to shoulder height: the robust preset "
+                "must not take them for pointing.",
+            )  # fmt: skip
+            do_action = gui.add_button("Do action", icon=viser.Icon.PLAYER_PLAY)
             passer = gui.add_button("Add passer-by", icon=viser.Icon.WALK)
             noise = gui.add_slider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
@@ -245,6 +256,20 @@ class PointbotGui:
                 mode.value = "manual"
 
             point.on_click(do_point)
+
+            def do_hold(_: Any) -> None:
+                source.control("hold", hold.value)
+                if hold.value:
+                    mode.value = "manual"
+
+            hold.on_update(do_hold)
+
+            def do_everyday(_: Any) -> None:
+                source.control("action", action.value)
+                hold.value = False
+                mode.value = "manual"
+
+            do_action.on_click(do_everyday)
             passer.on_click(lambda _: source.control("passer_by"))
             self.source_mode = mode
 
