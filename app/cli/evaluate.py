@@ -142,7 +142,12 @@ def accuracy(
 
         first = runs[0]["config"]
         try:
-            paths = write_plots(results_of_first, plots, f"({first['preset']}, {first['method']})")
+            paths = write_plots(
+                results_of_first,
+                plots,
+                f"({first['preset']}, {first['method']})",
+                hold_s=configs[0].detection.hold_s,
+            )
         except PlotsUnavailable as error:
             err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
             raise typer.Exit(code=2) from None

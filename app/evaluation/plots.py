@@ -30,7 +30,9 @@ def _pyplot():  # type: ignore[no-untyped-def]
     return plt
 
 
-def write_plots(results: Sequence[TrialResult], directory: Path, title: str = "") -> list[Path]:
+def write_plots(
+    results: Sequence[TrialResult], directory: Path, title: str = "", hold_s: float = 1.0
+) -> list[Path]:
     """Writes ``error_by_direction.png`` and ``detection_by_direction.png``; returns the paths."""
     plt = _pyplot()
     directory.mkdir(parents=True, exist_ok=True)
@@ -64,6 +66,9 @@ def write_plots(results: Sequence[TrialResult], directory: Path, title: str = ""
     ax.boxplot(times)
     ax.set_xticks(range(1, len(names) + 1), names)
     ax.set_xlabel("direction")
+    ax.axhline(hold_s, color="grey", linestyle="--", linewidth=1, label="hold time")
+    ax.axhline(hold_s + 1 / 30, color="green", linestyle=":", linewidth=1, label="hold + one frame")
+    ax.legend(loc="upper right")
     ax.set_ylabel("detection time from band entry (s)")
     ax.set_title(f"Detection time per direction {title}".strip())
     ax.grid(axis="y", alpha=0.3)
