@@ -251,9 +251,9 @@ class RobotConfig(_Section):
         20.0, gt=0.0, le=1000.0, description="Commanded speeds are clipped to this (px/s)."
     )
     follow_updates: bool = Field(
-        False,
-        description="Also steer by pointing_updated events while the arm is up; off (the "
-        "paper's robot): each gesture's heading and speed as recognised.",
+        True,
+        description="Also steer by pointing_updated events while the arm is up (live "
+        "steering); off: each gesture's heading and speed as first recognised.",
     )
     sensor_range: float = Field(
         80.0, gt=0.0, le=10000.0, description="Feedback: range of the simulated range rays (px)."

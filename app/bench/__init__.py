@@ -18,6 +18,7 @@ BENCHMARKS: dict[str, str] = {
     "ingest_latency": "app.bench.ingest:bench_ingest_latency",
     "scene": "app.bench.scene:bench_scene",
     "memory": "app.bench.memory:bench_memory",
+    "sim": "app.bench.sim:bench_sim",
 }
 
 
