@@ -14,7 +14,7 @@ import viser
 
 from app.config import PointbotConfig, preset_config
 from app.device.ingest import IngestSource
-from app.pipeline.skeleton import NUM_JOINTS, Body, Frame, Joint
+from app.pipeline.skeleton import BONES, NUM_JOINTS, Body, Frame, Joint
 from app.runtime import Runtime
 from app.scene.bodies import MAX_BODIES, OPERATOR, PERSON, REJECTED, pointing_ray
 from app.scene.coords import camera_to_world, map_to_world
@@ -181,9 +181,14 @@ def test_inferred_joints_are_dimmed(viser_server, tmp_path):
     tracking[int(Joint.KneeLeft)] = 1
     runtime.process_frame(Frame(0.0, (Body.from_arrays("1", body.joints, tracking),)))
     view.draw(runtime.snapshot)
-    opacities = view.bodies.joints.batched_opacities
-    assert opacities[int(Joint.KneeLeft)] == pytest.approx(0.3)
-    assert opacities[int(Joint.KneeRight)] == pytest.approx(1.0)
+    colors = view.bodies.joints.batched_colors
+    assert tuple(colors[int(Joint.KneeRight)]) == tuple(PERSON)
+    dimmed = colors[int(Joint.KneeLeft)].astype(int)
+    # Faded towards grey: closer to (200, 200, 200) than the body's colour is.
+    assert np.abs(dimmed - 200).sum() < np.abs(PERSON.astype(int) - 200).sum()
+    bones = view.bodies.bones.colors
+    knee_bones = [i for i, (a, b) in enumerate(BONES) if Joint.KneeLeft in (a, b)]
+    assert all(tuple(bones[i, 0]) == tuple(dimmed) for i in knee_bones)
 
 
 def test_the_sensor_yaw_turns_the_room_and_the_people(viser_server, tmp_path):
@@ -197,3 +202,15 @@ def test_the_sensor_yaw_turns_the_room_and_the_people(viser_server, tmp_path):
     assert spine[0] == pytest.approx(-2.0, abs=0.05) and spine[1] == pytest.approx(0.0, abs=0.05)
     forward = view.room.sensor.wxyz
     assert view.room.yaw == 90.0 and not np.allclose(forward, (1, 0, 0, 0))
+
+
+def test_scene_cost_measurement_draws_six_bodies():
+    from app.scene.cost import measure_scene_cost, synthetic_crowd
+
+    crowd = synthetic_crowd(6, 40)
+    assert len(crowd) == 40 and all(len(f.bodies) == 6 for f in crowd)
+    assert [b.id for b in crowd[0].bodies] == ["1", "2", "3", "4", "5", "6"]
+    result = measure_scene_cost(6, 30)
+    assert result["bodies_drawn"] == 6 and result["frames"] == 30
+    assert result["budget_ms"] == pytest.approx(1000 / 30, abs=1e-3)
+    assert result["scene_ms_mean"] > 0 and result["pipeline_ms_mean"] > 0

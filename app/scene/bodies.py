@@ -104,7 +104,6 @@ class BodiesLayer:
             batched_positions=np.zeros((n_joints, 3)),
             batched_scales=np.zeros(n_joints),
             batched_colors=np.tile(PERSON, (n_joints, 1)),
-            batched_opacities=np.ones(n_joints),
             lod="off",
             cast_shadow=False,
             receive_shadow=False,
@@ -179,7 +178,6 @@ class BodiesLayer:
         positions = np.zeros((n_joints, 3), np.float32)
         scales = np.zeros(n_joints, np.float32)
         colors = np.tile(PERSON, (n_joints, 1))
-        opacities = np.ones(n_joints, np.float32)
         bones = np.zeros((self._n_bones, 2, 3), np.float32)
         bone_colors = np.tile(PERSON, (self._n_bones, 2, 1))
         n_bands = MAX_BODIES * 2
@@ -216,18 +214,18 @@ class BodiesLayer:
             radius = np.full(NUM_JOINTS, JOINT_RADIUS_M, np.float32)
             radius[int(Joint.Head)] = HEAD_RADIUS_M
             scales[base : base + NUM_JOINTS] = np.where(present, radius, 0.0)
-            colors[base : base + NUM_JOINTS] = body_colors
             dim = view.tracking == INFERRED
-            opacities[base : base + NUM_JOINTS] = np.where(
-                dim, 0.3, 0.45 if view.rejected is not None else 1.0
-            )
+            # Inferred joints are dimmed: mixed towards the floor's grey (an opaque material
+            # keeps viser's per-instance culling and sorting simple).
+            body_colors[dim] = _dimmed(body_colors[dim])
+            colors[base : base + NUM_JOINTS] = body_colors
             bone_ok = present[_BONE_A] & present[_BONE_B]
             seg = np.stack([world_safe[_BONE_A], world_safe[_BONE_B]], axis=1)
             bones[i * len(BONES) : (i + 1) * len(BONES)] = np.where(
                 bone_ok[:, None, None], seg, 0.0
             )
             inferred_bone = dim[_BONE_A] | dim[_BONE_B]
-            shade = np.where(inferred_bone[:, None], (color * 0.45).astype(np.uint8), color)
+            shade = np.where(inferred_bone[:, None], _dimmed(color[None, :])[0], color)
             bone_colors[i * len(BONES) : (i + 1) * len(BONES)] = shade[:, None, :]
 
             ray = pointing_ray(view, config)
@@ -256,7 +254,6 @@ class BodiesLayer:
         self._set(self.joints, "batched_positions", positions)
         self._set(self.joints, "batched_scales", scales)
         self._set(self.joints, "batched_colors", colors)
-        self._set(self.joints, "batched_opacities", opacities)
         self._set(self.bones, "points", bones)
         self._set(self.bones, "colors", bone_colors)
         self._set(self.bands, "batched_positions", band_pos)
@@ -285,6 +282,11 @@ class BodiesLayer:
             return
         self._cache[key] = value
         setattr(handle, attribute, value)
+
+
+def _dimmed(colors: np.ndarray) -> np.ndarray:
+    """Colours faded 65 % of the way to light grey: what the sensor only guessed."""
+    return (colors.astype(np.float32) * 0.35 + 200 * 0.65).astype(np.uint8)
 
 
 def _label(view: BodyView) -> str:
