@@ -46,6 +46,8 @@ ArmChoice = Literal["auto", "left", "right"]
 #: Where passers-by walk: across the view, behind the operator (camera x, z in metres).
 PASSER_PATH = ((-3.0, 3.4), (3.0, 3.4))
 MAX_PASSERS = 4
+#: How long a ghost (noise) skeleton stays in view (s).
+GHOST_S = 2.0
 
 
 class DemoSource(PulledSource):
@@ -83,6 +85,8 @@ class DemoSource(PulledSource):
         self.holding = False
         self._passers: list[tuple[SyntheticPerson, Walk, float]] = []
         self._passer_count = 0
+        self._ghosts: list[tuple[str, float, np.ndarray]] = []
+        self._ghost_count = 0
         self.gestures = 0
         # Manual settings, shown and edited by the GUI.
         self.heading_deg = 0.0
@@ -94,8 +98,8 @@ class DemoSource(PulledSource):
     def control(self, action: str, value: Any = None) -> None:
         """Queues one control for the next frame: ``mode`` (auto/manual), ``point`` (one
         gesture), ``hold`` (True: keep pointing), ``heading``, ``arm`` (auto/left/right),
-        ``speed_hand`` (H, m), ``action`` (an everyday action's kind), ``passer_by``, ``noise``
-        (level, 0 = perfect)."""
+        ``speed_hand`` (H, m), ``action`` (an everyday action's kind), ``passer_by``, ``ghost``
+        (a noise skeleton for 2 s), ``noise`` (level, 0 = perfect)."""
         with self._controls_lock:
             self._controls.append((action, value))
 
@@ -121,6 +125,7 @@ class DemoSource(PulledSource):
         bodies: list[Body] = []
         bodies.extend(self._operator_frame(t).bodies)
         bodies.extend(self._passer_bodies(t))
+        bodies.extend(self._ghost_bodies(t))
         frame = Frame(t, tuple(bodies))
         if self._sensor is not None:
             noisy = self._sensor.apply(frame)
@@ -146,6 +151,15 @@ class DemoSource(PulledSource):
                 bodies.append(person.body(walk, t - t0, t))
                 alive.append((person, walk, t0))
         self._passers = alive
+        return bodies
+
+    def _ghost_bodies(self, t: float) -> list[Body]:
+        """Sensor ghosts: a jumble of joints, re-drawn every frame (the paper's noise skeleton)."""
+        self._ghosts = [g for g in self._ghosts if t < g[1]]
+        bodies = []
+        for body_id, _, center in self._ghosts:
+            joints = center + self._rng.normal(0.0, 0.18, (25, 3))
+            bodies.append(Body.from_arrays(body_id, joints))
         return bodies
 
     def _apply_controls(self) -> None:
@@ -187,6 +201,11 @@ class DemoSource(PulledSource):
                 self._manual.perform_action(str(value))
             elif action == "passer_by" and len(self._passers) < MAX_PASSERS:
                 self._add_passer()
+            elif action == "ghost":
+                self._ghost_count += 1
+                center = np.array([self._rng.uniform(-1.0, 1.0), 0.0, self._rng.uniform(1.2, 2.5)])
+                t = self._k / self.fps
+                self._ghosts.append((f"noise-{self._ghost_count}", t + GHOST_S, center))
             elif action == "noise":
                 self.noise_level = max(0.0, float(value))
                 self._sensor = self._make_sensor(self.noise_level)
@@ -220,6 +239,7 @@ class DemoSource(PulledSource):
             "mode": self.mode,
             "noise": self.noise_level,
             "passers_by": len(self._passers),
+            "ghosts": len(self._ghosts),
             "manual_gestures": self.gestures,
             "holding": self.holding,
             "heading_deg": self.heading_deg,

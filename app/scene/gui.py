@@ -240,6 +240,10 @@ class PointbotGui:
             )  # fmt: skip
             do_action = gui.add_button("Do action", icon=viser.Icon.PLAYER_PLAY)
             passer = gui.add_button("Add passer-by", icon=viser.Icon.WALK)
+            ghost = gui.add_button(
+                "Add noise skeleton", icon=viser.Icon.GHOST,
+                hint="A sensor ghost for 2 s: the plausibility checks must reject it.",
+            )  # fmt: skip
             noise = gui.add_slider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
                 initial_value=float(getattr(source, "noise_level", 1.0)),
@@ -271,6 +275,7 @@ class PointbotGui:
 
             do_action.on_click(do_everyday)
             passer.on_click(lambda _: source.control("passer_by"))
+            ghost.on_click(lambda _: source.control("ghost"))
             self.source_mode = mode
 
     # ---- actions ---------------------------------------------------------------------------
