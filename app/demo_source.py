@@ -47,7 +47,7 @@ ArmChoice = Literal["auto", "left", "right"]
 PASSER_PATH = ((-3.0, 3.4), (3.0, 3.4))
 MAX_PASSERS = 4
 #: How long a ghost (noise) skeleton stays in view (s).
-GHOST_S = 2.0
+GHOST_S = 3.0
 
 
 class DemoSource(PulledSource):
@@ -99,7 +99,7 @@ class DemoSource(PulledSource):
         """Queues one control for the next frame: ``mode`` (auto/manual), ``point`` (one
         gesture), ``hold`` (True: keep pointing), ``heading``, ``arm`` (auto/left/right),
         ``speed_hand`` (H, m), ``action`` (an everyday action's kind), ``passer_by``, ``ghost``
-        (a noise skeleton for 2 s), ``noise`` (level, 0 = perfect)."""
+        (a noise skeleton for 3 s), ``noise`` (level, 0 = perfect)."""
         with self._controls_lock:
             self._controls.append((action, value))
 

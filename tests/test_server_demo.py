@@ -51,7 +51,7 @@ def test_ghosts_are_rejected_and_passers_by_do_not_take_over(tmp_path):
     events = _run(runtime, source, 90)
     started = [e for e in events if e["type"] == "pointing_started"]
     assert [e["body_id"] for e in started] == ["operator"]
-    events = _run(runtime, source, 120)
+    _run(runtime, source, 120)
     ids = {b.id for b in runtime.snapshot.recognizer.bodies if not b.stale}
-    assert "noise-1" not in ids  # the ghost is gone after 2 s
+    assert "noise-1" not in ids  # the ghost is gone after 3 s
     assert source.status().detail["mode"] == "manual"

@@ -214,3 +214,57 @@ def test_scene_cost_measurement_draws_six_bodies():
     assert result["bodies_drawn"] == 6 and result["frames"] == 30
     assert result["budget_ms"] == pytest.approx(1000 / 30, abs=1e-3)
     assert result["scene_ms_mean"] > 0 and result["pipeline_ms_mean"] > 0
+
+
+class _FakeClient:
+    """Stands in for a browser in a GUI event: records the notifications it is shown."""
+
+    def __init__(self) -> None:
+        self.notifications: list[dict] = []
+
+    def add_notification(self, **kwargs) -> None:
+        self.notifications.append(kwargs)
+
+
+def _browser_sets(handle, value, client: _FakeClient) -> None:
+    """What viser does when a browser moves a control: set the value, run the callbacks."""
+    handle._impl.value = value
+    for callback in handle._impl.update_cb:
+        callback(viser.GuiEvent(client=client, client_id=1, target=handle))
+
+
+def test_gui_controls_patch_the_config_and_follow_it(viser_server, tmp_path):
+    runtime, view = _setup(viser_server, PointbotConfig(), tmp_path)
+    handles = view.gui.bindings.handles
+    client = _FakeClient()
+    _browser_sets(handles["detection.hold_s"], 0.75, client)
+    assert runtime.config.detection.hold_s == 0.75
+    assert runtime.bus.since(0)[-1]["origin"] == "gui"
+    # A refused value springs back and the browser is told why.
+    _browser_sets(handles["speed.h_min_m"], 0.9, client)
+    assert runtime.config.speed.h_min_m == -0.6
+    assert handles["speed.h_min_m"].value == -0.6
+    assert (
+        client.notifications and "h_min_m must be below h_max_m" in client.notifications[0]["body"]
+    )
+    assert runtime.input_errors.counts["config"] == 1
+    # A change from elsewhere (REST, another browser) moves every bound control.
+    runtime.patch_config({"preset": "paper"})
+    assert handles["preset"].value == "paper"
+    assert handles["filter.enabled"].value is False
+    assert handles["detection.require_extension"].value is False
+    runtime.patch_config({"robot": {"controller": "open-loop"}, "sensor": {"yaw_deg": 15.0}})
+    assert handles["robot.controller"].value == "open-loop"
+    assert handles["sensor.yaw_deg"].value == 15.0
+
+
+def test_slider_ranges_come_from_the_config_model(viser_server, tmp_path):
+    from app.scene.gui import field_info
+
+    assert field_info("detection.hold_s")[:2] == (0.0, 10.0)
+    assert field_info("detection.tolerance_m")[:2] == (0.0, 0.5)
+    assert "paper: 13 cm" in field_info("detection.tolerance_m")[2]
+    _, view = _setup(viser_server, PointbotConfig(), tmp_path)
+    tolerance = view.gui.bindings.handles["detection.tolerance_m"]
+    assert (tolerance.min, tolerance.max) == (0.01, 0.5)
+    assert "paper: 13 cm" in tolerance.hint

@@ -242,7 +242,7 @@ class PointbotGui:
             passer = gui.add_button("Add passer-by", icon=viser.Icon.WALK)
             ghost = gui.add_button(
                 "Add noise skeleton", icon=viser.Icon.GHOST,
-                hint="A sensor ghost for 2 s: the plausibility checks must reject it.",
+                hint="A sensor ghost for 3 s: the plausibility checks must reject it.",
             )  # fmt: skip
             noise = gui.add_slider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
