@@ -13,7 +13,7 @@ async function getJSON(path) {
 }
 
 function describe(event) {
-  const parts = [`#${event.id}`, (event.t ?? 0).toFixed(2).padStart(7), event.type];
+  const parts = [(event.t ?? 0).toFixed(2).padStart(7), event.type];  // the number is the id
   if (event.compass) parts.push(`${event.body_id} ${event.compass} ${Math.round(event.heading_deg)}°`);
   if (event.speed !== undefined) parts.push(`speed ${event.speed.toFixed(2)}`);
   if (event.reason) parts.push(`(${event.reason})`);
@@ -56,7 +56,7 @@ async function refresh() {
     $("gesture").textContent = g ? `${g.arm} arm, ${g.compass} ${Math.round(g.heading_deg)}°, ${g.speed.toFixed(2)} px/s` : "none";
     const r = state.robot;
     $("robot").textContent = r
-      ? `(${r.robot.x.toFixed(1)}, ${r.robot.y.toFixed(1)}) px, ${r.metrics.gestures} gestures, ${r.metrics.wall_hits} hits${r.goal_reached ? ", goal reached" : ""}`
+      ? `(${r.robot.x.toFixed(1)}, ${r.robot.y.toFixed(1)}) px, ${r.metrics.gestures} gesture(s), ${r.metrics.wall_hits} hits${r.goal_reached ? ", goal reached" : ""}`
       : "none";
   } catch (error) {
     $("source").textContent = `unreachable (${error.message})`;

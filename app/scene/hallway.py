@@ -17,6 +17,7 @@ from app.scene.coords import HALLWAY_SCALE, heading_to_world, map_to_world, yaw_
 from app.scene.meshes import box, circle_segments, cylinder, sphere
 
 TRAIL_CAPACITY = 1500
+TRAIL_PERIOD_S = 0.2
 HIT_CAPACITY = 50
 WALL_HEIGHT_M = 0.12
 ROBOT_COLOR = (20, 110, 210)
@@ -115,6 +116,7 @@ class HallwayLayer:
             receive_shadow=False,
         )
         self._trail_len = -1
+        self._trail_t = -1e9
         self._hits_len = -1
         self._radius = -1.0
         self.status = ""
@@ -139,7 +141,12 @@ class HallwayLayer:
         self.arrows.points = arrows
 
         trail = robot.get("trail")
-        if trail is not None and len(trail) != self._trail_len:
+        # The trail is the biggest array here: redraw it at most 5 times a second of robot time
+        # (and at once when it shrank: a reset).
+        t = float(robot.get("t", 0.0))
+        due = t - self._trail_t >= TRAIL_PERIOD_S or t < self._trail_t
+        if trail is not None and len(trail) != self._trail_len and (due or len(trail) < 3):
+            self._trail_t = t
             self._trail_len = len(trail)
             points = np.asarray(trail, dtype=np.float64).reshape(-1, 2)
             if len(points) > TRAIL_CAPACITY + 1:
