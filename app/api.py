@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import dataclasses
 import json
 import math
 import time
@@ -52,7 +53,9 @@ class InputErrorsOut(BaseModel):
 
 
 class HealthOut(BaseModel):
-    status: Literal["ok", "degraded"]
+    status: Literal["ok", "degraded"] = Field(
+        description="degraded: the pipeline stopped, or the source is disconnected with an error."
+    )
     source: str
     source_status: Any = Field(description="What the source reports about itself.")
     running: bool
@@ -243,15 +246,18 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             source_status = runtime.source.status()
         except Exception as error:  # a status failure is itself worth reporting
             source_status = {"error": str(error)}
-        if hasattr(source_status, "model_dump"):
+        if isinstance(source_status, BaseModel):
             source_status = source_status.model_dump()
-        elif hasattr(source_status, "__dataclass_fields__"):
-            import dataclasses
-
+        elif dataclasses.is_dataclass(source_status) and not isinstance(source_status, type):
             source_status = dataclasses.asdict(source_status)
         scene_stats = api.state.scene_stats() if callable(api.state.scene_stats) else None
+        degraded = not runtime.running or (
+            isinstance(source_status, dict)
+            and source_status.get("last_error") is not None
+            and not source_status.get("connected", True)
+        )
         return HealthOut(
-            status="ok" if runtime.running else "degraded",
+            status="degraded" if degraded else "ok",
             source=runtime.source_name,
             source_status=source_status,
             running=runtime.running,
