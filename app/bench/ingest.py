@@ -18,6 +18,7 @@ both ends on its own clock.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import subprocess
@@ -166,13 +167,22 @@ def _run_client(url: str, gestures: int, rate_hz: float, seed: int) -> dict[str,
     return json.loads(completed.stdout)
 
 
-def bench_ingest_latency(gestures: int = 100, rate_hz: float = 300.0, seed: int = 0) -> dict:
-    """``{"p50_ms", "p99_ms", "max_ms", "mean_ms", "gestures", "matched", ...}``."""
+def bench_ingest_latency(
+    gestures: int = 100, rate_hz: float = 300.0, seed: int = 0, gc_freeze: bool = False
+) -> dict:
+    """``{"p50_ms", "p99_ms", "max_ms", "mean_ms", "gestures", "matched", ...}``.
+
+    ``gc_freeze=True`` is a diagnosis, not the product: it moves everything alive after the
+    server started into the garbage collector's permanent generation (``gc.freeze()``), which
+    shows how much of the tail is full collections pausing the server's threads.
+    """
     from app.server import start_server
 
     config = PointbotConfig()
     with tempfile.TemporaryDirectory(prefix="pointbot-bench-") as tmp:
         server = start_server(config, "ingest", viser_port=None, recordings_dir=tmp)
+        if gc_freeze:
+            gc.freeze()
         try:
             client = _run_client(server.ws_url, gestures, rate_hz, seed)
             # The server's /ws/events handler notices a closed client only when it next sends;
@@ -182,6 +192,8 @@ def bench_ingest_latency(gestures: int = 100, rate_hz: float = 300.0, seed: int 
             input_errors = server.runtime.input_errors.as_dict()
         finally:
             server.stop()
+            if gc_freeze:
+                gc.unfreeze()
     latencies = np.array(client["latencies_s"])
     if latencies.size == 0:
         raise RuntimeError("no pointing_started arrived on /ws/events")
@@ -198,6 +210,7 @@ def bench_ingest_latency(gestures: int = 100, rate_hz: float = 300.0, seed: int 
         "frames": client["frames"],
         "rate_hz": rate_hz,
         "hold_s": config.detection.hold_s,
+        "gc_frozen": gc_freeze,
         "input_errors": input_errors,
         "load_avg_1min": round(os.getloadavg()[0], 2),  # others on the machine skew timing
     }
