@@ -23,6 +23,7 @@ ZOOM = 1.6
 _POINTS = (Joint.ShoulderLeft, Joint.ShoulderRight, Joint.HandLeft, Joint.HandRight)
 _COLORS = np.array([[90, 90, 90], [90, 90, 90], [70, 150, 255], [70, 150, 255]], np.uint8)
 POINTING = np.array([255, 60, 160], np.uint8)
+TITLE = "top view (paper Fig. 3)"
 
 
 class TopViewLayer:
@@ -47,13 +48,6 @@ class TopViewLayer:
                 font_screen_scale=0.9 if len(name) == 1 else 0.7,
                 anchor="center-center",
             )
-        self.title = scene.add_label(
-            "/topview/title",
-            "top view (paper Fig. 3)",
-            position=tuple(c + np.array([0.0, -r - 0.45, 0.0])),
-            font_screen_scale=0.8,
-            anchor="center-center",
-        )
         vertices, faces = sphere(6, 10)
         self.points = scene.add_batched_meshes_simple(
             "/topview/joints",
@@ -74,14 +68,16 @@ class TopViewLayer:
             np.zeros((4, 2, 3), np.uint8),
             thickness=0.02,
         )
+        # One label of two lines: separate labels overlap when the floor is seen at a grazing
+        # angle.
         self.readout = scene.add_label(
             "/topview/readout",
-            "no operator",
-            position=tuple(c + np.array([0.0, -r - 0.25, 0.0])),
+            TITLE,
+            position=tuple(c + np.array([0.0, -r - 0.3, 0.0])),
             font_screen_scale=0.8,
             anchor="center-center",
         )
-        self._text = "no operator"
+        self._text = TITLE
         self.direction: tuple[float, float] | None = None
 
     def update(self, state: RecognizerState, config: PointbotConfig) -> None:
@@ -133,6 +129,7 @@ class TopViewLayer:
         self.lines.colors = line_colors
 
     def _set_text(self, text: str) -> None:
+        text = f"{TITLE}\n{text}"
         if text != self._text:
             self.readout.text = text
             self._text = text

@@ -35,8 +35,8 @@ class SceneView:
         server.scene.set_up_direction("+z")
         # From behind the person (south), a little to the east: the person, the top view
         # (west) and the hallway (east) all in view, left of the GUI panel.
-        server.initial_camera.position = (0.7, -7.4, 4.0)
-        server.initial_camera.look_at = (0.6, -2.9, 0.5)
+        server.initial_camera.position = (1.6, -7.6, 4.8)
+        server.initial_camera.look_at = (1.35, -2.9, 0.2)
         self.room = RoomLayer(server)
         self.bodies = BodiesLayer(server)
         self.topview = TopViewLayer(server)
