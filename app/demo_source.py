@@ -99,7 +99,8 @@ class DemoSource(PulledSource):
         """Queues one control for the next frame: ``mode`` (auto/manual), ``point`` (one
         gesture), ``hold`` (True: keep pointing), ``heading``, ``arm`` (auto/left/right),
         ``speed_hand`` (H, m), ``action`` (an everyday action's kind), ``passer_by``, ``ghost``
-        (a noise skeleton for 3 s), ``noise`` (level, 0 = perfect)."""
+        (a noise skeleton for 3 s), ``noise`` (level, 0 = perfect), ``config`` (a new
+        :class:`~app.config.PointbotConfig`)."""
         with self._controls_lock:
             self._controls.append((action, value))
 
@@ -206,6 +207,10 @@ class DemoSource(PulledSource):
                 center = np.array([self._rng.uniform(-1.0, 1.0), 0.0, self._rng.uniform(1.2, 2.5)])
                 t = self._k / self.fps
                 self._ghosts.append((f"noise-{self._ghost_count}", t + GHOST_S, center))
+            elif action == "config":
+                # The virtual operator times its gestures by the hold time: start it afresh.
+                self.config = value
+                self._guide = None
             elif action == "noise":
                 self.noise_level = max(0.0, float(value))
                 self._sensor = self._make_sensor(self.noise_level)

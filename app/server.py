@@ -83,8 +83,11 @@ def build_app(
     else:
         name = getattr(source, "name", type(source).__name__)
     runtime = Runtime(config, source, link, source_name=name, recordings_dir=recordings_dir)
-    if isinstance(source, DemoSource) and source.sim is not None:
-        runtime.add_frame_hook(demo_restart_hook(runtime, source))
+    if isinstance(source, DemoSource):
+        demo = source
+        runtime.on_config(lambda new, _origin: demo.control("config", new))
+        if demo.sim is not None:
+            runtime.add_frame_hook(demo_restart_hook(runtime, demo))
     return create_api(runtime), runtime
 
 

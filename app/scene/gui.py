@@ -183,6 +183,7 @@ class PointbotGui:
             _slider(gui, b, "speed.h_max_m", "H at V max (m)", 0.05, -1.5, 1.5)
         with gui.add_folder("Robot"):
             _dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
+            _checkbox(gui, b, "robot.follow_updates", "Follow updates")
             self.robot_status = gui.add_markdown("")
             self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
             self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
