@@ -88,3 +88,22 @@ def test_plots_are_written_as_png(tmp_path: Path) -> None:
     for name in ("error_by_direction.png", "detection_by_direction.png"):
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG") and len(data) > 5000
+
+
+def test_plots_without_matplotlib_say_how_to_install_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_matplotlib(name: str, *args: object, **kwargs: object) -> object:
+        if name == "matplotlib" or name.startswith("matplotlib."):
+            raise ImportError(f"No module named {name!r}")
+        return real_import(name, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(builtins, "__import__", no_matplotlib)
+    result = runner.invoke(app, ["eval", "accuracy", "--trials", "1", "--plots", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "pip install 'pointbot[plots]'" in result.output
+    assert not list(tmp_path.iterdir())

@@ -11,6 +11,7 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from app.config import PRESETS
@@ -149,7 +150,7 @@ def accuracy(
                 hold_s=configs[0].detection.hold_s,
             )
         except PlotsUnavailable as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
+            err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False, soft_wrap=True)
             raise typer.Exit(code=2) from None
         for path in paths:
             err.print(f"wrote {path}", highlight=False)
@@ -191,7 +192,7 @@ def negatives(
                 progress=bar.advance,
             )
         except (FrameFormatError, OSError, ValueError) as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
+            err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False, soft_wrap=True)
             raise typer.Exit(code=2) from None
     if as_json:
         print(json.dumps(result, indent=2))
