@@ -153,7 +153,7 @@ def accuracy(
             err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False, soft_wrap=True)
             raise typer.Exit(code=2) from None
         for path in paths:
-            err.print(f"wrote {path}", highlight=False)
+            err.print(f"wrote {escape(str(path))}", highlight=False)
     if as_json:
         print(json.dumps({"runs": runs} if compare else runs[0], indent=2))
         return
