@@ -71,6 +71,9 @@ class HealthOut(BaseModel):
     last_event_id: int
     event_subscribers: int
     ws_dropped: int = Field(description="Events dropped for WebSocket clients too slow to read.")
+    ws_replies_dropped: int = Field(
+        description="Ingest replies dropped for /ws/frames producers that do not read them."
+    )
     scene: dict[str, Any] | None = Field(description="The viser scene's render counters.")
     viser_url: str | None
 
@@ -232,6 +235,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
     api.state.viser_url = None
     api.state.api_url = None
     api.state.ws_dropped = 0
+    api.state.ws_replies_dropped = 0
     api.state.scene_stats = None
     api.state.ws_closers = set()
     api.state.ws_ingest = set()
@@ -273,6 +277,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             last_event_id=runtime.bus.last_id,
             event_subscribers=runtime.bus.subscriber_count,
             ws_dropped=api.state.ws_dropped,
+            ws_replies_dropped=api.state.ws_replies_dropped,
             scene=scene_stats,
             viser_url=api.state.viser_url,
         )
@@ -458,11 +463,15 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
         return IngestOut(accepted=accepted, t=last_t)
 
     @api.websocket("/ws/frames")
-    async def ws_frames(socket: WebSocket) -> None:
+    async def ws_frames(socket: WebSocket, ack: Literal["all", "errors", "none"] = "all") -> None:
         """Each text message is a frame (or JSON Lines); each gets a JSON reply.
 
         ``{"accepted": n, "t": ...}`` or ``{"error": "frame_format", "message": ..., "where":
-        ...}``; a bad message never closes the socket.
+        ...}``; a bad message never closes the socket. ``?ack=errors`` replies to bad messages
+        only, ``?ack=none`` never: a producer that does not read replies should say so, or its
+        unread replies hold up its close handshake. Replies go through a bounded queue, so such
+        a producer is never slowed down; replies beyond it are dropped and counted
+        (``ws_replies_dropped`` in /api/health).
         """
         await socket.accept()
         if not supports_ingest(runtime.source):
@@ -475,6 +484,14 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             return
         entry = (asyncio.get_running_loop(), socket)
         api.state.ws_ingest.add(entry)
+        replies: asyncio.Queue[str] = asyncio.Queue(WS_QUEUE)
+
+        async def write() -> None:
+            with contextlib.suppress(Exception):  # the socket closed: nothing left to tell
+                while True:
+                    await socket.send_text(await replies.get())
+
+        writer = asyncio.create_task(write())
         try:
             while True:
                 message = await socket.receive()
@@ -485,10 +502,17 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
                     data = message["bytes"].decode("utf-8", "replace")
                 if data is None:
                     continue
-                await socket.send_text(json.dumps(_ingest_message(runtime, data)))
+                outcome = _ingest_message(runtime, data)
+                if ack == "none" or (ack == "errors" and "error" not in outcome):
+                    continue
+                try:
+                    replies.put_nowait(json.dumps(outcome))
+                except asyncio.QueueFull:
+                    api.state.ws_replies_dropped += 1
         except (WebSocketDisconnect, RuntimeError):
             pass
         finally:
+            writer.cancel()
             api.state.ws_ingest.discard(entry)
 
     # ---- robot -------------------------------------------------------------------------------

@@ -235,3 +235,33 @@ def test_health_reports_the_source_and_counters(first_gesture, client):
     assert health["frames"] >= len(first_gesture[0].frames)
     assert health["last_event_id"] >= first_gesture[1]["id"]
     assert health["viser_url"] is None and health["scene"] is None
+
+
+def test_a_producer_that_never_reads_replies_is_not_stalled(first_gesture, server, client):
+    """``pointbot send`` style: frames fired over /ws/frames, replies never read."""
+    before = client.get("/api/health").json()["source_status"]["detail"]["accepted"]
+    t0 = client.get("/api/state").json()["t"] + 100.0
+    count = 3000
+    url = f"{server.ws_url}/ws/frames?ack=none"
+    with connect(url, proxy=None, open_timeout=WAIT_S) as socket:
+        for i in range(count):
+            socket.send(json.dumps({"t": t0 + i / 30, "bodies": []}))
+        last_t = t0 + (count - 1) / 30
+        _wait_state_t(client, last_t)
+    health = client.get("/api/health").json()
+    assert health["source_status"]["detail"]["accepted"] == before + count
+    assert health["loop_errors"] == 0
+
+
+def test_ws_frames_can_reply_to_errors_only(first_gesture, server, client):
+    t0 = client.get("/api/state").json()["t"] + 1000.0
+    url = f"{server.ws_url}/ws/frames?ack=errors"
+    with connect(url, proxy=None, open_timeout=WAIT_S) as socket:
+        socket.send(json.dumps({"t": t0, "bodies": []}))
+        socket.send(json.dumps({"t": t0 - 1, "bodies": []}))
+        socket.send(json.dumps({"t": t0 + 1, "bodies": []}))
+        reply = json.loads(socket.recv(timeout=WAIT_S))
+        assert reply["error"] == "frame_format" and "does not increase" in reply["message"]
+        with pytest.raises(TimeoutError):
+            socket.recv(timeout=0.5)  # the good frames got no reply
+    _wait_state_t(client, t0 + 1)
