@@ -338,6 +338,16 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
         closers = api.state.ws_closers
         closer = (loop, queue)
         closers.add(closer)
+
+        async def watch() -> None:
+            # Clients only listen; reading is how a hang-up is noticed while no event comes.
+            with contextlib.suppress(Exception):
+                while (await socket.receive()).get("type") != "websocket.disconnect":
+                    pass
+            if not queue.full():  # (if it is, the next send fails and ends the handler)
+                queue.put_nowait(_GONE)
+
+        watcher = asyncio.create_task(watch())
         sent = 0
         try:
             if since is not None:
@@ -346,6 +356,8 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
                     sent = record["id"]
             while True:
                 record = await queue.get()
+                if record is _GONE:
+                    break
                 if record is _SHUTDOWN:
                     await socket.close(1001)
                     break
@@ -353,9 +365,10 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
                     continue
                 await socket.send_text(json.dumps(record))
                 sent = record["id"]
-        except (WebSocketDisconnect, RuntimeError):
+        except Exception:  # the client went away mid-send: nothing left to do for it
             pass
         finally:
+            watcher.cancel()
             unsubscribe()
             closers.discard(closer)
 
@@ -589,6 +602,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
 
 
 _SHUTDOWN: Any = {"id": -1, "type": "shutdown"}
+_GONE: Any = {"id": -2, "type": "client_gone"}
 
 
 def close_event_sockets(api: FastAPI) -> None:

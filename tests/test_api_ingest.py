@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 
 import httpx
 import pytest
@@ -173,8 +174,6 @@ def test_a_nan_joint_is_refused_and_nothing_else_is_disturbed(first_gesture, cli
 
 
 def _wait_state_t(client: httpx.Client, t: float) -> dict:
-    import time
-
     deadline = time.monotonic() + WAIT_S
     while time.monotonic() < deadline:
         state = client.get("/api/state").json()
@@ -265,3 +264,19 @@ def test_ws_frames_can_reply_to_errors_only(first_gesture, server, client):
         with pytest.raises(TimeoutError):
             socket.recv(timeout=0.5)  # the good frames got no reply
     _wait_state_t(client, t0 + 1)
+
+
+def test_event_sockets_that_hang_up_are_unsubscribed_at_once(first_gesture, server):
+    bus = server.runtime.bus
+    before = bus.subscriber_count
+    sockets = [EventSocket(f"{server.ws_url}/ws/events") for _ in range(3)]
+    deadline = time.monotonic() + WAIT_S
+    while bus.subscriber_count < before + 3:
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+    for s in sockets:
+        s.close()
+    # No event is published meanwhile: the server notices the hang-ups by itself.
+    while bus.subscriber_count > before:
+        assert time.monotonic() < deadline, "closed sockets stayed subscribed"
+        time.sleep(0.01)
