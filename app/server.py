@@ -58,8 +58,9 @@ def make_source(
         return open_source("replay", path=file, realtime=realtime, loop=True)
     if name == "ingest":
         return open_source("ingest")
-    if name == "scenario":
-        return open_source("scenario", realtime=realtime, **({"scenario": file} if file else {}))
+    if name == "scenario":  # a scripted scene; ``file`` names it (see app.device.synthetic)
+        scene = {"scenario": str(file)} if file else {}
+        return open_source("scenario", realtime=realtime, loop=True, noise=True, **scene)
     if name == "azure-kinect":
         return open_source("azure-kinect")
     raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SERVE_SOURCES)}")

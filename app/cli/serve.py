@@ -32,6 +32,10 @@ def serve(
         Path | None,
         typer.Option("--file", help="Recording to replay (.jsonl or NTU .skeleton), looped."),
     ] = None,
+    scenario: Annotated[
+        str | None,
+        typer.Option("--scenario", help="With --source scenario: the scripted scene's name."),
+    ] = None,
     host: Annotated[str, typer.Option("--host", help="Interface for both servers.")] = "127.0.0.1",
     port: Annotated[
         int, typer.Option("--port", help="REST/WebSocket API and landing page.")
@@ -65,7 +69,7 @@ def serve(
             host=host,
             port=port,
             viser_port=viser_port,
-            file=file,
+            file=scenario if source == "scenario" else file,
             recordings_dir=recordings,
         )
     except OSError as error:
