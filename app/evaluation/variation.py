@@ -11,10 +11,9 @@ Where the default magnitudes come from (see docs/evaluation.md for the discussio
 - **aim error**, σ = 2.0° on the map heading, Gaussian, independent per trial. Observers locate
   the target of a stretched-arm pointing gesture to within about 3° (Bangerter & Oppenheimer
   2006, *Gesture* 6(1)); that figure contains the pointer's motor scatter *and* the observer's
-  reading error, so the pointer's own scatter is below it. 2° is also what is left of the
-  paper's own 3.59° mean error once Kinect v1 noise is taken out (a mean absolute error of
-  3.59° is a Gaussian σ of about 4.5°; a Kinect v1 shoulder→hand line at 1 m has a few degrees
-  of its own).
+  reading error, so the pointer's own scatter is below it. The paper's mean absolute error
+  of 3.59° is a Gaussian σ of about 4.5° for person and Kinect v1 together; 2° for the person
+  alone sits below both bounds.
 - **elevation**, σ = 4° about the horizontal, clipped to ±9° so the hand stays in the paper's
   13 cm shoulder band (the protocol says "hand at shoulder level"; at 0.54 m reach 9° is 8.4 cm).
 - **torso turn**: people turn the trunk part of the way towards a lateral target; modelled as
