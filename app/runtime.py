@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 from app.config import PRESETS, PointbotConfig
+from app.device.source import EndOfStream
 from app.pipeline.recognizer import Event, Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
 
@@ -169,6 +170,8 @@ class Stats:
     loop_errors: int = 0
     last_loop_error: str | None = None
     restarts: int = 0
+    finished: bool = False
+    """A finite source (a replay without looping) delivered its last frame."""
     """Times the stream's t went backwards (a replay looping) and the recognizer was reset."""
     _last_arrival: float | None = None
     _arrivals: deque[float] = field(default_factory=lambda: deque(maxlen=31))
@@ -466,7 +469,12 @@ class Runtime:
         while not self._stop.is_set():
             try:
                 self._apply_pending()
-                frame = self.source.read(0.1)
+                try:
+                    frame = self.source.read(0.1)
+                except EndOfStream:  # a finite source is done: keep serving what it showed
+                    self.stats.finished = True
+                    self._stop.wait(0.1)
+                    continue
                 if frame is None:
                     self.stats.stalled()
                     continue

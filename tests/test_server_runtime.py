@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import threading
+import time
 
 import pytest
 from pydantic import ValidationError
@@ -102,3 +103,26 @@ def test_a_stream_that_restarts_resets_the_recognizer(tmp_path):
 def test_dotted_paths():
     assert nest("detection.hold_s", 1.5) == {"detection": {"hold_s": 1.5}}
     assert dict(flatten({"a": {"b": 1, "c": {"d": 2}}, "e": 3})) == {"a.b": 1, "a.c.d": 2, "e": 3}
+
+
+def test_a_finite_source_ending_is_not_an_error(tmp_path):
+    from app.device.replay import ReplaySource
+    from app.frame_format import encode_frame, encode_header
+
+    path = tmp_path / "short.jsonl"
+    frames = gesture(0.0).frames
+    path.write_text("\n".join([encode_header(), *map(encode_frame, frames)]) + "\n")
+    runtime = Runtime(
+        preset_config("paper"), ReplaySource(path, realtime=False), recordings_dir=tmp_path
+    )
+    runtime.start()
+    try:
+        deadline = time.monotonic() + WAIT_S
+        while not runtime.stats.finished:
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        time.sleep(0.3)
+    finally:
+        runtime.stop()
+    assert runtime.stats.frames == len(frames) and runtime.stats.loop_errors == 0
+    assert runtime.snapshot.t == frames[-1].t

@@ -73,7 +73,7 @@ class TopViewLayer:
         self.readout = scene.add_label(
             "/topview/readout",
             TITLE,
-            position=tuple(c + np.array([0.0, -r - 0.3, 0.0])),
+            position=tuple(c + np.array([0.0, -r - 0.42, 0.0])),
             font_screen_scale=0.8,
             anchor="center-center",
         )
