@@ -23,7 +23,7 @@ from typing import Any, Literal
 from fastapi import FastAPI, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
-from pydantic import BaseModel, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from app.config import PointbotConfig
 from app.frame_format import MAX_LINE_BYTES, FrameFormatError, decode_json
@@ -103,13 +103,42 @@ class BodyOut(BaseModel):
     tracking: dict[str, int]
 
 
+class RobotPoseOut(BaseModel):
+    x: float = Field(description="Map px, east.")
+    y: float = Field(description="Map px, north.")
+    heading_deg: float = Field(description="Clockwise from north.")
+    speed: float = Field(description="px/s")
+    radius: float
+
+
+class RobotOut(BaseModel):
+    """The simulated robot (issue 4's ``Simulation.state()``; further fields pass through)."""
+
+    model_config = ConfigDict(extra="allow")
+
+    t: float = Field(description="Simulated seconds since the run started.")
+    map: str
+    controller: str
+    robot: RobotPoseOut
+    command: dict[str, float] | None = Field(description="The heading and speed it follows.")
+    controller_state: dict[str, Any]
+    wall_hits: list[dict[str, Any]] = Field(description="The latest wall contacts.")
+    goal_reached: bool
+    metrics: dict[str, Any] = Field(description="The paper's Table 3 columns and more.")
+    paused: bool = False
+    trail: list[list[float]] = Field(default_factory=list, description="Map px points.")
+    map_info: dict[str, Any] | None = Field(
+        None, description="The hallway: walls, path, start, goal, corners, path length."
+    )
+
+
 class StateOut(BaseModel):
     t: float | None
     frame: int
     operator_id: str | None
     gesture: GestureOut | None
     bodies: list[BodyOut]
-    robot: dict[str, Any] | None
+    robot: RobotOut | None
 
 
 class EventsOut(BaseModel):
@@ -530,7 +559,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
 
     # ---- robot -------------------------------------------------------------------------------
 
-    @api.get("/api/robot", tags=["robot"])
+    @api.get("/api/robot", response_model=RobotOut, tags=["robot"])
     def robot() -> dict[str, Any]:
         """The robot: pose, command, controller state, trail, wall hits, the run's metrics."""
         if runtime.robot is None:
@@ -539,7 +568,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
         state = snap.robot if snap.robot is not None else runtime.robot.state()
         return {**state, "map_info": getattr(runtime.robot, "map_json", None)}
 
-    @api.post("/api/robot/reset", tags=["robot"])
+    @api.post("/api/robot/reset", response_model=RobotOut, tags=["robot"])
     def robot_reset() -> dict[str, Any]:
         """Back to the start with fresh metrics."""
         if runtime.robot is None:
