@@ -26,7 +26,14 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from app.config import PointbotConfig
-from app.frame_format import MAX_LINE_BYTES, FrameFormatError, decode_json
+from app.frame_format import (
+    MAX_LINE_BYTES,
+    FrameFormatError,
+    Header,
+    decode_json,
+    is_header,
+    parse_header,
+)
 from app.ingest_link import IngestError, submit_obj, supports_ingest
 from app.pipeline.recognizer import BodyView
 from app.pipeline.skeleton import JOINT_NAMES
@@ -228,8 +235,16 @@ async def _read_limited(request: Request, limit: int, runtime: Runtime) -> bytes
     return b"".join(chunks)
 
 
-def _frame_objects(body: bytes, content_type: str) -> list[tuple[str, Any]]:
-    """(where, decoded object) per frame: one object, a JSON array of them, or JSON Lines."""
+Item = tuple[str, Any]
+"""(where, decoded object), or (where, FrameFormatError) for a line that did not decode."""
+
+
+def _frame_items(body: bytes, content_type: str) -> list[Item]:
+    """One frame object, a JSON array of them, or JSON Lines (each line judged on its own).
+
+    Raises FrameFormatError only when the body as a whole cannot be read (empty, or a JSON
+    document that does not parse).
+    """
     text = body.strip()
     if not text:
         raise FrameFormatError("body", "empty body: send a frame object, an array or JSON Lines")
@@ -244,8 +259,53 @@ def _frame_objects(body: bytes, content_type: str) -> list[tuple[str, Any]]:
         if isinstance(obj, list):
             return [(f"frames[{i}]", item) for i, item in enumerate(obj)]
         return [("frame", obj)]
-    lines = [line for line in text.split(b"\n") if line.strip()]
-    return [(f"line {i}", decode_json(line, f"line {i}")) for i, line in enumerate(lines, 1)]
+    items: list[Item] = []
+    for i, line in enumerate(text.split(b"\n"), 1):
+        if line.strip():
+            try:
+                items.append((f"line {i}", decode_json(line, f"line {i}")))
+            except FrameFormatError as error:
+                items.append((f"line {i}", error))
+    return items
+
+
+#: At most this many error messages are returned for one batch (all are counted).
+MAX_REPORTED_ERRORS = 10
+
+
+def _ingest(runtime: Runtime, items: list[Item]) -> dict[str, Any]:
+    """Submits every frame on its own: good ones are queued, bad ones counted and reported.
+
+    A first item that is a header (``{"format": "pointbot-frames", ...}``) applies to the rest,
+    as in a file.
+    """
+    header = Header()
+    accepted = rejected = 0
+    last_t = None
+    errors: list[FrameFormatError] = []
+    for n, (where, obj) in enumerate(items):
+        try:
+            if isinstance(obj, FrameFormatError):
+                raise obj
+            if n == 0 and is_header(obj):
+                header = parse_header(obj, where)
+                continue
+            last_t = submit_obj(runtime.source, obj, where, header)
+            accepted += 1
+        except IngestError as error:
+            rejected += 1
+            runtime.input_errors.count("frame_format", str(error))
+            if len(errors) < MAX_REPORTED_ERRORS:
+                errors.append(error)
+    outcome: dict[str, Any] = {"accepted": accepted, "rejected": rejected, "t": last_t}
+    if errors:
+        outcome.update(
+            error="frame_format",
+            message=str(errors[0]),
+            where=errors[0].where,
+            errors=[str(e) for e in errors],
+        )
+    return outcome
 
 
 # --------------------------------------------------------------------------------------------
@@ -478,7 +538,12 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
         },
     )
     async def post_frames(request: Request) -> IngestOut:
-        """Feeds frames to the ingest source; a bad frame is rejected whole with 422."""
+        """Feeds frames to the ingest source; any bad frame makes it a 422.
+
+        Each frame is judged on its own: the good ones of a batch are queued even when others
+        are refused; the 422's detail says how many of each, and what and where for each bad
+        one (the first ten).
+        """
         if not supports_ingest(runtime.source):
             raise HTTPException(
                 409,
@@ -490,19 +555,13 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
             )
         body = await _read_limited(request, MAX_BODY_BYTES, runtime)
         try:
-            objects = _frame_objects(body, request.headers.get("content-type", ""))
+            items = _frame_items(body, request.headers.get("content-type", ""))
         except FrameFormatError as error:
             raise _reject(runtime, 422, "frame_format", str(error), where=error.where) from None
-        accepted, last_t = 0, None
-        for where, obj in objects:
-            try:
-                last_t = submit_obj(runtime.source, obj, where)
-            except IngestError as error:
-                raise _reject(
-                    runtime, 422, "frame_format", str(error), where=error.where, accepted=accepted
-                ) from None
-            accepted += 1
-        return IngestOut(accepted=accepted, t=last_t)
+        outcome = _ingest(runtime, items)
+        if outcome["rejected"]:
+            raise HTTPException(422, detail=outcome)
+        return IngestOut(accepted=outcome["accepted"], t=outcome["t"])
 
     @api.websocket("/ws/frames")
     async def ws_frames(socket: WebSocket, ack: Literal["all", "errors", "none"] = "all") -> None:
@@ -663,24 +722,14 @@ def _ingest_message(runtime: Runtime, data: str) -> dict[str, Any]:
         runtime.input_errors.count("too_large", message)
         return {"error": "too_large", "message": message}
     try:
-        objects = _frame_objects(data.encode("utf-8"), "")
+        items = _frame_items(data.encode("utf-8"), "")
     except FrameFormatError as error:
         runtime.input_errors.count("frame_format", str(error))
         return {"error": "frame_format", "message": str(error), "where": error.where}
-    accepted, last_t = 0, None
-    for where, obj in objects:
-        try:
-            last_t = submit_obj(runtime.source, obj, where)
-        except IngestError as error:
-            runtime.input_errors.count("frame_format", str(error))
-            return {
-                "error": "frame_format",
-                "message": str(error),
-                "where": error.where,
-                "accepted": accepted,
-            }
-        accepted += 1
-    return {"accepted": accepted, "t": last_t}
+    outcome = _ingest(runtime, items)
+    if not outcome["rejected"]:
+        return {"accepted": outcome["accepted"], "t": outcome["t"]}
+    return outcome
 
 
 def _field_path(loc: tuple[Any, ...]) -> str:

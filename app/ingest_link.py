@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from app.frame_format import FrameFormatError
+from app.frame_format import FrameFormatError, Header
 
 IngestError = FrameFormatError
 
@@ -18,7 +18,11 @@ def supports_ingest(source: Any) -> bool:
     return callable(getattr(source, "submit_obj", None))
 
 
-def submit_obj(source: Any, obj: Any, where: str = "frame") -> float:
+def submit_obj(source: Any, obj: Any, where: str = "frame", header: Header | None = None) -> float:
     """Validates and queues one decoded frame object; returns its ``t``."""
-    frame = source.submit_obj(obj, where)
+    frame = (
+        source.submit_obj(obj, where, header)
+        if header is not None
+        else source.submit_obj(obj, where)
+    )
     return float(frame.t)

@@ -143,7 +143,8 @@ def test_bad_frames_are_refused_with_what_and_where(
     detail = response.json()["detail"]
     assert detail["error"] == kind
     assert says in detail["message"]
-    assert client.get("/api/health").json()["input_errors"]["total"] == before + 1
+    refused = detail.get("rejected", 1)  # a batch counts each refused frame
+    assert client.get("/api/health").json()["input_errors"]["total"] == before + refused
 
 
 def test_a_nan_joint_is_refused_and_nothing_else_is_disturbed(first_gesture, client, server):
@@ -207,7 +208,37 @@ def test_json_lines_bodies_name_the_bad_line(first_gesture, client):
         headers={"content-type": "application/x-ndjson"},
     )
     assert response.status_code == 422
-    assert response.json()["detail"]["message"].startswith("line 2: malformed JSON")
+    detail = response.json()["detail"]
+    assert detail["message"].startswith("line 2: malformed JSON")
+    # Each line is judged on its own: the good ones around the bad one went in.
+    assert (detail["accepted"], detail["rejected"]) == (2, 1)
+    assert detail["t"] == t + 1
+    _wait_state_t(client, t + 1)
+
+
+def test_a_batch_with_a_header_and_bad_frames_reports_each(first_gesture, client):
+    t = client.get("/api/state").json()["t"] + 10.0
+    mm = {"t": t, "bodies": [{"id": "7", "joints": {"Head": [0.0, 700.0, 2000.0]}}]}
+    lines = [
+        json.dumps({"format": "pointbot-frames", "version": 1, "units": "mm"}),
+        json.dumps(mm),
+        json.dumps({"t": t + 1, "bodies": [{"id": "7", "joints": {"Nose": [0, 0, 1]}}]}),
+        json.dumps({"t": t - 0.5, "bodies": []}),
+        json.dumps({"t": t + 2, "bodies": [{"id": 7, "joints": {"Head": [1, 2]}}]}),
+    ]
+    response = client.post(
+        "/api/frames", content="\n".join(lines), headers={"content-type": "application/x-ndjson"}
+    )
+    assert response.status_code == 422
+    detail = response.json()["detail"]
+    assert (detail["accepted"], detail["rejected"]) == (1, 3)
+    assert detail["errors"][0].startswith("line 3: bodies[0]: unknown joint 'Nose'")
+    assert "line 4: t=" in detail["errors"][1] and "does not increase" in detail["errors"][1]
+    assert detail["errors"][2].startswith("line 5: bodies[0]: joint 'Head' must be [x, y, z]")
+    # The header's millimetres were converted: the head is 0.7 m up, 2 m out.
+    state = _wait_state_t(client, t)
+    head = next(b for b in state["bodies"] if b["id"] == "7")["joints"]["Head"]
+    assert head == pytest.approx([0.0, 0.7, 2.0])
 
 
 def test_ws_frames_replies_to_each_message_and_survives_bad_ones(first_gesture, server, client):
