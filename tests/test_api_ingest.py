@@ -311,3 +311,17 @@ def test_event_sockets_that_hang_up_are_unsubscribed_at_once(first_gesture, serv
     while bus.subscriber_count > before:
         assert time.monotonic() < deadline, "closed sockets stayed subscribed"
         time.sleep(0.01)
+
+
+def test_ws_frames_refuses_an_oversized_message_and_stays_open(first_gesture, server, client):
+    before = client.get("/api/health").json()["input_errors"]["counts"].get("too_large", 0)
+    t = client.get("/api/state").json()["t"] + 2000.0
+    url = f"{server.ws_url}/ws/frames"
+    with connect(url, proxy=None, open_timeout=WAIT_S, max_size=None) as socket:
+        socket.send("[" + " " * (5 * 1024 * 1024) + "]")
+        reply = json.loads(socket.recv(timeout=WAIT_S))
+        assert reply["error"] == "too_large" and "over the limit" in reply["message"]
+        socket.send(json.dumps({"t": t, "bodies": []}))
+        assert json.loads(socket.recv(timeout=WAIT_S)) == {"accepted": 1, "t": t}
+    after = client.get("/api/health").json()["input_errors"]["counts"]["too_large"]
+    assert after == before + 1
