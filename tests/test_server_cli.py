@@ -43,7 +43,7 @@ def _urls(process: subprocess.Popen[str]) -> tuple[str, str, list[str]]:
         lines.append(line)
         if m := re.search(r"API and landing page\s+(http://\S+?)/?$", line):
             api = m.group(1)
-        if m := re.search(r"3D view \(viser\)\s+(http://\S+)$", line):
+        if m := re.search(r"3D view \(viser\)\s+(http://\S+)", line):
             viser = m.group(1)
         if "Ctrl-C stops" in line:
             break
@@ -60,9 +60,10 @@ def test_serve_prints_the_real_ports_and_stops_on_a_signal(sig, tmp_path):
     taken = blocker.getsockname()[1]
     process = _serve("--port", "0", "--viser-port", str(taken), cwd=tmp_path)
     try:
-        api, viser, _ = _urls(process)
+        api, viser, lines = _urls(process)
         viser_port = int(viser.rsplit(":", 1)[1])
         assert viser_port != taken
+        assert any(f"(port {taken} was taken)" in line for line in lines)
         with httpx.Client(timeout=WAIT_S, trust_env=False) as client:
             info = client.get(f"{api}/api/info").json()
             assert info["viser_url"] == viser and info["source"] == "synthetic"

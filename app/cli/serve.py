@@ -86,7 +86,10 @@ def serve(
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     print(f"pointbot {source}: API and landing page  {server.api_url}/", flush=True)
-    print(f"pointbot {source}: 3D view (viser)       {server.viser_url}", flush=True)
+    moved = (
+        f"  (port {viser_port} was taken)" if viser_port and server.viser_port != viser_port else ""
+    )
+    print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
     print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
     print("Ctrl-C stops.", flush=True)
     try:
