@@ -268,3 +268,23 @@ def test_slider_ranges_come_from_the_config_model(viser_server, tmp_path):
     tolerance = view.gui.bindings.handles["detection.tolerance_m"]
     assert (tolerance.min, tolerance.max) == (0.01, 0.5)
     assert "paper: 13 cm" in tolerance.hint
+
+
+def test_wall_hits_are_marked_where_the_robot_touched(viser_server, tmp_path):
+    config = preset_config("paper").patched({"robot": {"controller": "open-loop"}})
+    runtime, view = _setup(viser_server, config, tmp_path)
+    sim = runtime.robot.sim
+    sim.command(0.0, 5.0)  # north from the start: straight into the corridor's wall
+    t = 0.0
+    events = []
+    for _ in range(90):
+        events += runtime.process_frame(Frame(t))
+        t += 1 / 30
+    view.draw(runtime.snapshot)
+    hits = [e for e in events if e["type"] == "wall_hit"]
+    assert len(hits) == 1 and sim.wall_hits == 1
+    marker = view.hallway.hits.batched_positions[0]
+    np.testing.assert_allclose(
+        marker[:2], map_to_world(np.asarray(hits[0]["point"]))[:2], atol=1e-5
+    )
+    assert view.hallway.hits.batched_scales[0] > 0 and view.hallway.hits.batched_scales[1] == 0
