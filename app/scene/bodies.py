@@ -291,7 +291,8 @@ def _dimmed(colors: np.ndarray) -> np.ndarray:
 
 def _label(view: BodyView) -> str:
     if view.rejected is not None:
-        return f"{view.id}: noise ({view.rejected})"
+        reason = view.rejected if len(view.rejected) <= 32 else view.rejected[:31] + "…"
+        return f"{view.id}: noise ({reason})"
     role = "operator" if view.is_operator else view.id
     if view.phase == "holding":
         return f"{role}: holding {view.hold_progress:.0%}"
