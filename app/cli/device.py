@@ -240,7 +240,7 @@ def send(
     sent = rejected = 0
     try:
         if kind == "ws":
-            sent = _send_ws(full_url, frames())
+            sent, rejected = _send_ws(full_url, frames())
         else:
             sent, rejected = _send_http(full_url, frames(), batch)
     except KeyboardInterrupt:
@@ -253,19 +253,41 @@ def send(
         raise typer.Exit(1)
 
 
-def _send_ws(url: str, frames: Iterator[Frame]) -> int:
+def _send_ws(url: str, frames: Iterator[Frame]) -> tuple[int, int]:
+    """Sends one frame per message; the server answers only bad frames (``?ack=errors``)."""
     from websockets.exceptions import WebSocketException
     from websockets.sync.client import connect
 
-    sent = 0
+    if not urlparse(url).query:
+        url += "?ack=errors"
+    sent = rejected = 0
+
+    def drain(timeout: float) -> None:
+        nonlocal rejected
+        while True:
+            try:
+                reply = ws.recv(timeout=timeout)
+            except TimeoutError:
+                return
+            try:
+                answer = json.loads(reply)
+            except ValueError:
+                answer = {}
+            if isinstance(answer, dict) and "error" in answer:
+                rejected += 1
+                if rejected <= 3:
+                    _warn(f"server rejected: {answer.get('where', '')} {answer.get('message')}")
+
     try:
         with connect(url, open_timeout=5.0) as ws:
             for frame in frames:
                 ws.send(encode_frame(frame))
                 sent += 1
+                drain(0.0)
+            drain(0.2)  # replies to the last frames may still be on their way
     except WebSocketException as error:
         raise OSError(f"{url}: {error}") from None
-    return sent
+    return sent, rejected
 
 
 def _send_http(url: str, frames: Iterator[Frame], batch: int) -> tuple[int, int]:
