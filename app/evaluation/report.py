@@ -88,7 +88,7 @@ def compare_table(runs: Sequence[dict[str, Any]]) -> Table:
         title="pointbot eval accuracy --compare (same trials for every row)", title_justify="left"
     )
     for name in ("preset", "ray", "found", "mean°", "median°", "sd°", "recog°", "detect s",
-                 "max detect s"):  # fmt: skip
+                 "lat. fr", "max detect s"):  # fmt: skip
         table.add_column(name, justify="left" if name in ("preset", "ray") else "right")
     for run in runs:
         overall = run["overall"]
@@ -101,6 +101,7 @@ def compare_table(runs: Sequence[dict[str, Any]]) -> Table:
             _f(overall["std_error_deg"]),
             _f(overall["mean_recognizer_error_deg"]),
             _f(overall["mean_detection_s"], 3),
+            _frames(overall["mean_latency_s"]),
             _f(overall["max_detection_s"], 3),
         )
     return table
