@@ -106,6 +106,13 @@ class DetectionConfig(_Section):
         description="Robust: the gesture starts only on a frame where the pointing arm's "
         "joints are tracked, not inferred (inferred frames during the hold do not break it).",
     )
+    veto_grace_s: float = Field(
+        0.2,
+        ge=0.0,
+        le=5.0,
+        description="Robust: a veto (both arms out in parallel, a touch) shorter than this (s) "
+        "only delays the start; a longer one restarts the hold.",
+    )
     tracking_grace_s: float = Field(
         0.2,
         ge=0.0,

@@ -129,14 +129,16 @@ class Transition:
 class _ArmHold:
     band_since: float | None = None
     hold_since: float | None = None
+    vetoed_since: float | None = None
     sum_x: float = 0.0
     sum_z: float = 0.0
 
     def clear(self) -> None:
-        self.band_since = self.hold_since = None
+        self.band_since = self.hold_since = self.vetoed_since = None
 
     def start(self, t: float, direction: tuple[float, float]) -> None:
         self.hold_since = t
+        self.vetoed_since = None
         self.sum_x, self.sum_z = direction
 
 
@@ -225,9 +227,8 @@ class PointingDetector:
                 continue
             if hold.band_since is None:
                 hold.band_since = t
-            touches = config.detection.reject_contact and side in touching
-            if touches or not self._pose_ok(reading, implausible, symmetric, config):
-                hold.hold_since = None
+            if not self._pose_ok(reading, implausible, config):
+                hold.hold_since = hold.vetoed_since = None
                 continue
             direction = reading.direction
             assert direction is not None
@@ -238,10 +239,21 @@ class PointingDetector:
                 hold.sum_z += direction[1]
                 if det.check_spread and self._spread_deg(hold, direction) > det.max_spread_deg:
                     hold.start(t, direction)
-            # An inferred frame does not break the hold (Kinect flags joints inferred for a few
-            # frames now and then), but the gesture only starts on a frame the arm is tracked.
-            confirmed = reading.tracked or not det.require_tracked_arm
-            if confirmed and t - hold.hold_since >= det.hold_s - _TIME_EPSILON_S:
+            # Both arms out in parallel (pushing) or a hand touching someone (a handshake) vetoes
+            # the start; a brief veto, such as the other hand passing through a pushing-like pose
+            # on its way up, only holds it back, a lasting one restarts the hold.
+            if symmetric or (det.reject_contact and side in touching):
+                if hold.vetoed_since is None:
+                    hold.vetoed_since = t
+                if t - hold.vetoed_since > det.veto_grace_s + _TIME_EPSILON_S:
+                    hold.start(t, direction)
+                continue
+            hold.vetoed_since = None
+            # Kinect flags joints inferred for a few frames now and then: that does not break the
+            # hold, but the gesture only starts on a frame where the arm is tracked.
+            if det.require_tracked_arm and not reading.tracked:
+                continue
+            if t - hold.hold_since >= det.hold_s - _TIME_EPSILON_S:
                 completed.append(reading)
         if not completed:
             holding = any(h.hold_since is not None for h in self.holds.values())
@@ -324,8 +336,9 @@ class PointingDetector:
         return None
 
     def _pose_ok(
-        self, reading: ArmReading, implausible: str | None, symmetric: bool, config: PointbotConfig
+        self, reading: ArmReading, implausible: str | None, config: PointbotConfig
     ) -> bool:
+        """Whether the arm itself has a pointing shape (robust checks per the config)."""
         det = config.detection
         if reading.direction is None:
             return False
@@ -333,9 +346,7 @@ class PointingDetector:
             reading.extension < det.min_extension or reading.reach < det.min_reach_m
         ):
             return False
-        if config.body.check_plausibility and implausible is not None:
-            return False
-        return not symmetric
+        return not (config.body.check_plausibility and implausible is not None)
 
     def _symmetric(self, config: PointbotConfig) -> bool:
         """Both arms stretched out at shoulder height in parallel: pushing or pulling."""
