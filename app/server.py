@@ -16,6 +16,7 @@ silently moves to a free port, so the URLs printed are built from ``get_port()``
 from __future__ import annotations
 
 import contextlib
+import gc
 import logging
 import socket
 import threading
@@ -219,6 +220,10 @@ def start_server(
         with contextlib.suppress(OSError):
             sock.close()
         raise
+    # What exists now (the app, viser, the models, imported modules) lives as long as the
+    # server: moving it out of the collector's reach keeps full collections, which otherwise
+    # pause every thread for tens of ms on this heap, short (the ingest latency's p99).
+    gc.freeze()
     return running
 
 
