@@ -28,13 +28,12 @@ NTU_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "ntu"
 DIAGNOSIS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("robust (default)", {}),
     ("require_tracked_arm=false", {"detection": {"require_tracked_arm": False}}),
-    ("symmetric_angle_deg=20", {"detection": {"symmetric_angle_deg": 20.0}}),
-    ("reject_symmetric=false", {"detection": {"reject_symmetric": False}}),
-    (
-        "require_tracked_arm=false, symmetric_angle_deg=20",
-        {"detection": {"require_tracked_arm": False, "symmetric_angle_deg": 20.0}},
-    ),
     ("filter.enabled=false", {"filter": {"enabled": False}}),
+    (
+        "require_tracked_arm=false, filter.enabled=false",
+        {"detection": {"require_tracked_arm": False}, "filter": {"enabled": False}},
+    ),
+    ("reject_symmetric=false", {"detection": {"reject_symmetric": False}}),
 )
 
 
