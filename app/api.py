@@ -23,6 +23,7 @@ from typing import Any, Literal
 from fastapi import FastAPI, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from app.config import PointbotConfig
@@ -314,7 +315,9 @@ def _ingest(runtime: Runtime, items: list[Item]) -> dict[str, Any]:
 
 def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAPI:
     """The FastAPI app over ``runtime``; ``app.state.viser_url`` is set by the server."""
-    api = FastAPI(
+    # FastAPIOffline serves Swagger UI's assets itself: FastAPI's default loads them from a
+    # CDN, which leaves /docs blank on a robot or lab network without internet access.
+    api = FastAPIOffline(
         title="pointbot",
         version="0.1.0",
         description="Steer a robot by pointing: live state, gesture events, config and frame "

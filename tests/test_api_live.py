@@ -223,6 +223,11 @@ def test_landing_page_and_openapi(client):
         "/api/recordings/start",
         "/api/recordings/stop",
     } <= paths
-    assert client.get("/docs").status_code == 200
+    docs = client.get("/docs")
+    assert docs.status_code == 200
+    # Swagger UI comes from this server, not a CDN, so /docs works offline.
+    assert "/static-offline-docs/swagger-ui-bundle.js" in docs.text and "cdn" not in docs.text
+    bundle = client.get("/static-offline-docs/swagger-ui-bundle.js")
+    assert bundle.status_code == 200 and len(bundle.content) > 100_000
     info = client.get("/api/info").json()
     assert info["source"] == "synthetic" and info["viser_url"] is None
