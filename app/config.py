@@ -103,8 +103,15 @@ class DetectionConfig(_Section):
     )
     require_tracked_arm: bool = Field(
         True,
-        description="Robust: the gesture starts only on a frame where the pointing arm's "
-        "joints are tracked, not inferred (inferred frames during the hold do not break it).",
+        description="Robust: the pointing arm's joints must be tracked, not merely inferred, "
+        "in at least min_tracked_share of the hold's frames.",
+    )
+    min_tracked_share: float = Field(
+        0.3,
+        ge=0.0,
+        le=1.0,
+        description="Robust: share (0..1) of the hold's frames in which the arm is tracked; "
+        "brief inferred episodes neither break nor delay the hold.",
     )
     veto_grace_s: float = Field(
         0.2,

@@ -343,3 +343,54 @@ def test_recognizer_is_deterministic() -> None:
             )
         )
     assert run(frames, "robust") == run(frames, "robust")
+
+
+def _with_arm_inferred(body: Body) -> Body:
+    tracking = body.tracking.copy()
+    tracking[[Joint.ElbowRight, Joint.WristRight, Joint.HandRight]] = 1  # inferred
+    return Body(body.id, body.joints, tracking)
+
+
+def test_arm_inferred_throughout_is_not_a_gesture_under_robust() -> None:
+    frames = hold_sequence(
+        lambda t: _with_arm_inferred(skeleton(right=(0.0, 90.0), left_hand_y=HEAD_Y)), 3.0
+    )
+    assert of_type(run(frames, "robust"), "pointing_started") == []
+    assert len(of_type(run(frames, "paper"), "pointing_started")) == 1
+
+
+def test_brief_inferred_episodes_neither_break_nor_delay_the_hold() -> None:
+    def make(t: float) -> Body:
+        body = skeleton(right=(0.0, 90.0), left_hand_y=HEAD_Y)
+        # Inferred for 8 frames in the middle of the hold and on the completing frame.
+        k = round(t * RATE)
+        return _with_arm_inferred(body) if 10 <= k < 18 or k == 30 else body
+
+    started = of_type(run(hold_sequence(make, 2.0), "robust"), "pointing_started")
+    assert [e["t"] for e in started] == [pytest.approx(1.0)]
+
+
+def test_pushing_pose_vetoes_only_while_it_lasts() -> None:
+    # Both arms straight ahead: pushing. The left arm drops at 1.5 s; the right arm then needs a
+    # fresh full hold, because the veto lasted longer than veto_grace_s.
+    def make(t: float) -> Body:
+        left = (0.0, 90.0) if t < 1.5 else (None, 0.0)
+        return skeleton(right=(0.0, 90.0), left=left)
+
+    frames = hold_sequence(make, 4.0)
+    started = of_type(run(frames, "robust"), "pointing_started")
+    assert len(started) == 1
+    # The last pushing frame is k = 44 (t = 1.467 s); the hold counts from there.
+    assert started[0]["t"] == pytest.approx(44 / RATE + 1.0)
+    assert started[0]["arm"] == "right"
+
+
+def test_a_brief_symmetric_moment_only_delays() -> None:
+    # The speed hand sweeps up through a stretched-forward pose for 3 frames mid-hold.
+    def make(t: float) -> Body:
+        k = round(t * RATE)
+        left = (10.0, 90.0) if 12 <= k < 15 else (None, 0.0)
+        return skeleton(right=(0.0, 90.0), left=left)
+
+    started = of_type(run(hold_sequence(make, 2.0), "robust"), "pointing_started")
+    assert [e["t"] for e in started] == [pytest.approx(1.0)]

@@ -132,6 +132,8 @@ class _ArmHold:
     vetoed_since: float | None = None
     sum_x: float = 0.0
     sum_z: float = 0.0
+    frames: int = 0
+    tracked_frames: int = 0
 
     def clear(self) -> None:
         self.band_since = self.hold_since = self.vetoed_since = None
@@ -140,6 +142,7 @@ class _ArmHold:
         self.hold_since = t
         self.vetoed_since = None
         self.sum_x, self.sum_z = direction
+        self.frames = self.tracked_frames = 0
 
 
 @dataclass(slots=True)
@@ -246,14 +249,19 @@ class PointingDetector:
                 if hold.vetoed_since is None:
                     hold.vetoed_since = t
                 if t - hold.vetoed_since > det.veto_grace_s + _TIME_EPSILON_S:
-                    hold.start(t, direction)
+                    vetoed_since = hold.vetoed_since
+                    hold.start(t, direction)  # the hold counts from the end of the veto
+                    hold.vetoed_since = vetoed_since
                 continue
             hold.vetoed_since = None
-            # Kinect flags joints inferred for a few frames now and then: that does not break the
-            # hold, but the gesture only starts on a frame where the arm is tracked.
-            if det.require_tracked_arm and not reading.tracked:
+            hold.frames += 1
+            hold.tracked_frames += reading.tracked
+            if t - hold.hold_since < det.hold_s - _TIME_EPSILON_S:
                 continue
-            if t - hold.hold_since >= det.hold_s - _TIME_EPSILON_S:
+            # Kinect flags joints inferred for a few frames now and then, which must neither break
+            # nor delay the hold; an arm it only guessed at for most of the hold is not a gesture.
+            tracked_share = hold.tracked_frames / hold.frames
+            if not det.require_tracked_arm or tracked_share >= det.min_tracked_share:
                 completed.append(reading)
         if not completed:
             holding = any(h.hold_since is not None for h in self.holds.values())
