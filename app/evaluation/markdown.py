@@ -29,6 +29,7 @@ DIAGNOSIS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("robust (default)", {}),
     ("require_tracked_arm=false", {"detection": {"require_tracked_arm": False}}),
     ("filter.enabled=false", {"filter": {"enabled": False}}),
+    ("min_tracked_share=0.8", {"detection": {"min_tracked_share": 0.8}}),
     (
         "require_tracked_arm=false, filter.enabled=false",
         {"detection": {"require_tracked_arm": False}, "filter": {"enabled": False}},
