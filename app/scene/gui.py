@@ -169,8 +169,11 @@ class PointbotGui:
             _checkbox(gui, b, "detection.check_spread", "Steady direction")
             _slider(gui, b, "detection.max_spread_deg", "Max spread (°)", 0.5, 0.5, 45.0)
             _checkbox(gui, b, "detection.reject_symmetric", "Reject both arms")
+            _checkbox(gui, b, "detection.reject_contact", "Reject touching")
             _checkbox(gui, b, "detection.require_tracked_arm", "Tracked arm only")
+            _slider(gui, b, "detection.min_tracked_share", "Tracked share", 0.05)
             _checkbox(gui, b, "body.check_plausibility", "Reject noise skeletons")
+            _slider(gui, b, "operator.lost_timeout_s", "Operator timeout (s)", 0.5, 0.0, 10.0)
         with gui.add_folder("Filter", expand_by_default=False):
             _checkbox(gui, b, "filter.enabled", "One Euro filter")
             _slider(gui, b, "filter.min_cutoff_hz", "Min cutoff (Hz)", 0.1, 0.1, 10.0)
