@@ -23,10 +23,10 @@ from collections import Counter, deque
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Protocol
 
 from app.config import PRESETS, PointbotConfig
-from app.device.source import EndOfStream
+from app.device.source import EndOfStream, FrameSource
 from app.pipeline.recognizer import Event, Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
 
@@ -34,19 +34,6 @@ log = logging.getLogger("pointbot.runtime")
 
 #: Events kept for ``GET /api/events``; older ones are dropped (the ids keep increasing).
 EVENT_HISTORY = 2000
-
-
-@runtime_checkable
-class FrameSource(Protocol):
-    """What the loop needs of a source (issue 3's ``FrameSource`` has exactly this shape)."""
-
-    def start(self) -> None: ...
-
-    def stop(self) -> None: ...
-
-    def read(self, timeout: float | None = None) -> Frame | None: ...
-
-    def status(self) -> Any: ...
 
 
 class RobotLink(Protocol):

@@ -31,8 +31,8 @@ from fastapi import FastAPI
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.demo_source import DemoSource, demo_restart_hook
-from app.device.source import open_source
-from app.runtime import FrameSource, Runtime
+from app.device.source import FrameSource, open_source
+from app.runtime import Runtime
 from app.sim_link import SimulationLink
 
 log = logging.getLogger("pointbot.server")
