@@ -41,31 +41,31 @@ def accuracy_table(summary: dict[str, Any]) -> Table:
     for direction, fig in summary["directions"].items():
         table.add_row(
             direction,
-            f"{fig['detected']}/{fig['trials']}",
-            _f(fig["mean_error_deg"]),
-            _f(fig["median_error_deg"]),
-            _f(fig["std_error_deg"]),
-            _f(fig["mean_recognizer_error_deg"]),
-            _f(fig["mean_detection_s"], 3),
-            _frames(fig["mean_latency_s"]),
+            *_figure_cells(fig),
             _f(PAPER_MEAN_ERROR_DEG.get(direction)),
             _f(PAPER_MEDIAN_ERROR_DEG.get(direction)),
         )
-    overall = summary["overall"]
     table.add_section()
     table.add_row(
         "all",
-        f"{overall['detected']}/{overall['trials']}",
-        _f(overall["mean_error_deg"]),
-        _f(overall["median_error_deg"]),
-        _f(overall["std_error_deg"]),
-        _f(overall["mean_recognizer_error_deg"]),
-        _f(overall["mean_detection_s"], 3),
-        _frames(overall["mean_latency_s"]),
+        *_figure_cells(summary["overall"]),
         f"{PAPER_OVERALL_MEAN_DEG:.2f}²",
         f"{PAPER_MEAN_DETECTION_S:.2f} s¹",
     )
     return table
+
+
+def _figure_cells(fig: dict[str, Any]) -> list[str]:
+    """pointbot's cells of one row (a direction's figures or the overall ones)."""
+    return [
+        f"{fig['detected']}/{fig['trials']}",
+        _f(fig["mean_error_deg"]),
+        _f(fig["median_error_deg"]),
+        _f(fig["std_error_deg"]),
+        _f(fig["mean_recognizer_error_deg"]),
+        _f(fig["mean_detection_s"], 3),
+        _frames(fig["mean_latency_s"]),
+    ]
 
 
 def target_lines(summary: dict[str, Any]) -> list[str]:
