@@ -14,6 +14,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 RayMethod = Literal["shoulder-hand", "head-hand", "elbow-hand"]
+Criterion = Literal["height", "elevation"]
+LevelMode = Literal["auto", "config", "off"]
 PresetName = Literal["robust", "paper"]
 
 
@@ -44,6 +46,68 @@ class DetectionConfig(_Section):
         le=0.5,
         description="A live gesture ends only when the hand leaves the band "
         "widened by this much (m), so jitter at the band's edge does not end and restart it.",
+    )
+    criterion: Criterion = Field(
+        "elevation",
+        description="What 'the arm is raised to point' means: 'height' is the paper's hand within "
+        "tolerance_m of the shoulder's height; 'elevation' is the levelled shoulder→hand angle "
+        "within min_elevation_deg..max_elevation_deg (real people point 7–38° up).",
+    )
+    min_elevation_deg: float = Field(
+        -15.0,
+        ge=-90.0,
+        le=90.0,
+        description="Elevation criterion: lowest arm angle (deg above the horizontal) that counts "
+        "as pointing, unless floor_pointing is on.",
+    )
+    max_elevation_deg: float = Field(
+        50.0,
+        ge=-90.0,
+        le=90.0,
+        description="Elevation criterion: highest arm angle (deg above the horizontal).",
+    )
+    floor_pointing: bool = Field(
+        False,
+        description="Elevation criterion: also accept arms pointing down at a spot on the floor, "
+        "down to floor_elevation_deg (people directing a robot point 30–40° down).",
+    )
+    floor_elevation_deg: float = Field(
+        -50.0,
+        ge=-90.0,
+        le=0.0,
+        description="Elevation criterion with floor_pointing: the lowest arm angle (deg).",
+    )
+    release_hysteresis_deg: float = Field(
+        8.0,
+        ge=0.0,
+        le=45.0,
+        description="Elevation criterion: a live gesture ends only when the arm leaves the band "
+        "widened by this much (deg).",
+    )
+    require_rise: bool = Field(
+        True,
+        description="Robust: the arm must have swung up into the pose, straight, from at least "
+        "rise_deg lower (a pointing arm rises from below; a push extends forward along the arm, "
+        "a throw comes down from above, a reach unfolds a bent arm).",
+    )
+    rise_deg: float = Field(
+        25.0,
+        ge=0.0,
+        le=120.0,
+        description="Robust: how far (deg) below the held elevation the arm must have been.",
+    )
+    rise_window_s: float = Field(
+        1.5,
+        ge=0.1,
+        le=5.0,
+        description="Robust: how long (s) before the hold started to look for the rise.",
+    )
+    rise_min_extension: float = Field(
+        0.8,
+        ge=0.0,
+        le=1.0,
+        description="Robust: during the rise the arm's extension (shoulder→hand over its bones) "
+        "must stay at least this (it swings up straight rather than unfolding).",
     )
     ray_method: RayMethod = Field(
         "shoulder-hand",
@@ -145,6 +209,19 @@ class DetectionConfig(_Section):
         0.1, ge=0.0, le=10.0, description="... or when its speed moved this much (px/s)."
     )
 
+    @model_validator(mode="after")
+    def _band_ordered(self) -> DetectionConfig:
+        if self.min_elevation_deg >= self.max_elevation_deg:
+            raise ValueError("min_elevation_deg must be below max_elevation_deg")
+        return self
+
+    @property
+    def lowest_elevation_deg(self) -> float:
+        """The elevation band's lower edge, floor pointing included when it is on."""
+        if self.floor_pointing:
+            return min(self.min_elevation_deg, self.floor_elevation_deg)
+        return self.min_elevation_deg
+
 
 class SpeedConfig(_Section):
     """Equation 2: the other hand's height relative to the head sets the speed."""
@@ -219,7 +296,7 @@ class OperatorConfig(_Section):
 
 
 class SensorConfig(_Section):
-    """Where the sensor stands on the map."""
+    """Where the sensor stands on the map, and how it is tilted."""
 
     yaw_deg: float = Field(
         0.0,
@@ -227,6 +304,25 @@ class SensorConfig(_Section):
         le=360.0,
         description="The sensor's rotation on the map (deg, clockwise) "
         "from the paper's pose, facing south with the person facing it.",
+    )
+    pitch_deg: float = Field(
+        0.0,
+        ge=-60.0,
+        le=60.0,
+        description="The sensor's pitch (deg); positive: pitched down, nose toward the floor. "
+        "Used with level='config', and by 'auto' until it has an estimate.",
+    )
+    roll_deg: float = Field(
+        0.0,
+        ge=-60.0,
+        le=60.0,
+        description="The sensor's roll (deg); positive: clockwise as seen from behind it.",
+    )
+    level: LevelMode = Field(
+        "auto",
+        description="How skeletons are levelled before heights and elevations are judged: "
+        "'auto' estimates the tilt from standing people's spines (pitch_deg/roll_deg until "
+        "0.3 s of evidence), 'config' uses pitch_deg/roll_deg, 'off' judges camera space as is.",
     )
 
 
@@ -434,9 +530,12 @@ PRESETS: dict[str, dict[str, Any]] = {
             "reject_symmetric": True,
             "reject_contact": True,
             "require_tracked_arm": True,
+            "criterion": "elevation",
+            "require_rise": True,
         },
         "filter": {"enabled": True},
         "body": {"check_plausibility": True},
+        "sensor": {"level": "auto"},
     },
     "paper": {
         "detection": {
@@ -445,9 +544,12 @@ PRESETS: dict[str, dict[str, Any]] = {
             "reject_symmetric": False,
             "reject_contact": False,
             "require_tracked_arm": False,
+            "criterion": "height",
+            "require_rise": False,
         },
         "filter": {"enabled": False},
         "body": {"check_plausibility": False},
+        "sensor": {"level": "off"},
     },
 }
 

@@ -18,18 +18,20 @@ import math
 from dataclasses import dataclass, field
 from typing import Literal
 
-from app.config import PointbotConfig
+from app.config import DetectionConfig, PointbotConfig
+from app.pipeline.arm import ARM as _ARM
+from app.pipeline.arm import HEAD as _HEAD
+from app.pipeline.arm import ArmReading, Rotation, Side, in_band, read_arm, rotate
+from app.pipeline.arrival import ArmHistory, rise_extension
 from app.pipeline.geometry import (
     angle_between_deg,
     compass_label,
     heading_deg,
     heading_difference_deg,
     speed_from_height,
-    top_view_direction,
 )
-from app.pipeline.skeleton import NOT_TRACKED, TRACKED, Joint
+from app.pipeline.skeleton import NOT_TRACKED
 
-Side = Literal["left", "right"]
 SIDES: tuple[Side, Side] = ("left", "right")
 OTHER_SIDE: dict[Side, Side] = {"left": "right", "right": "left"}
 Phase = Literal["idle", "holding", "pointing"]
@@ -38,64 +40,6 @@ Phase = Literal["idle", "holding", "pointing"]
 _TIME_EPSILON_S = 1e-6
 #: A live gesture ends as "arm_bent" only when the extension falls this far below the minimum.
 _EXTENSION_HYSTERESIS = 0.1
-
-_ARM: dict[Side, tuple[int, int, int, int]] = {
-    "left": (Joint.ShoulderLeft, Joint.ElbowLeft, Joint.WristLeft, Joint.HandLeft),
-    "right": (Joint.ShoulderRight, Joint.ElbowRight, Joint.WristRight, Joint.HandRight),
-}
-_HEAD = int(Joint.Head)
-
-
-@dataclass(slots=True)
-class ArmReading:
-    """One arm's measurements in one frame."""
-
-    side: Side
-    present: bool
-    """Shoulder, elbow, wrist and hand (and the ray's start) are all delivered (state > 0)."""
-    tracked: bool
-    """All of them are in state TRACKED, not merely inferred."""
-    shoulder_y: float = math.nan
-    dy: float = math.nan
-    """Hand height minus shoulder height (m)."""
-    reach: float = 0.0
-    """Top-view shoulder→hand distance (m)."""
-    extension: float = 0.0
-    """Straight shoulder→hand distance over the arm's length along its bones (1: straight)."""
-    arm_direction: tuple[float, float] | None = None
-    """Top-view unit shoulder→hand vector (used for the symmetry check)."""
-    direction: tuple[float, float] | None = None
-    """Top-view unit vector of the configured ray (equation 1)."""
-
-
-def read_arm(
-    rows: list[list[float]], tracking: list[int], side: Side, ray_method: str
-) -> ArmReading:
-    """Measures one arm; a joint in state NOT_TRACKED counts as missing."""
-    shoulder_i, elbow_i, wrist_i, hand_i = _ARM[side]
-    ray_start_i = {"shoulder-hand": shoulder_i, "head-hand": _HEAD, "elbow-hand": elbow_i}[
-        ray_method
-    ]
-    needed = (shoulder_i, elbow_i, wrist_i, hand_i, ray_start_i)
-    states = [tracking[i] for i in needed]
-    if NOT_TRACKED in states:
-        return ArmReading(side, present=False, tracked=False)
-    shoulder, elbow, wrist, hand = rows[shoulder_i], rows[elbow_i], rows[wrist_i], rows[hand_i]
-    if math.isnan(shoulder[0] + elbow[0] + wrist[0] + hand[0] + rows[ray_start_i][0]):
-        return ArmReading(side, present=False, tracked=False)
-    bone_length = math.dist(shoulder, elbow) + math.dist(elbow, wrist) + math.dist(wrist, hand)
-    straight = math.dist(shoulder, hand)
-    return ArmReading(
-        side=side,
-        present=True,
-        tracked=all(state == TRACKED for state in states),
-        shoulder_y=shoulder[1],
-        dy=hand[1] - shoulder[1],
-        reach=math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2]),
-        extension=straight / bone_length if bone_length > 0.0 else 0.0,
-        arm_direction=top_view_direction(shoulder, hand),
-        direction=top_view_direction(rows[ray_start_i], hand),
-    )
 
 
 @dataclass(slots=True)
@@ -108,6 +52,12 @@ class Gesture:
     direction: tuple[float, float]
     heading_deg: float
     speed: float
+    elevation_deg: float = 0.0
+    """The arm's angle above the horizontal (levelled), degrees."""
+    ray_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Where the pointing ray starts, in sensor (camera) space."""
+    ray_direction: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    """The pointing ray's unit vector, in sensor (camera) space."""
     emitted_heading_deg: float = 0.0
     emitted_speed: float = 0.0
 
@@ -134,9 +84,12 @@ class _ArmHold:
     sum_z: float = 0.0
     frames: int = 0
     tracked_frames: int = 0
+    rose: bool | None = None
+    """Whether the arm swung up into this pose (None: not judged yet)."""
 
     def clear(self) -> None:
         self.band_since = self.hold_since = self.vetoed_since = None
+        self.rose = None
 
     def start(self, t: float, direction: tuple[float, float]) -> None:
         self.hold_since = t
@@ -153,10 +106,14 @@ class PointingDetector:
     gesture: Gesture | None = None
     holds: dict[Side, _ArmHold] = field(default_factory=lambda: {s: _ArmHold() for s in SIDES})
     readings: dict[Side, ArmReading] = field(default_factory=dict)
+    histories: dict[Side, ArmHistory] = field(
+        default_factory=lambda: {s: ArmHistory() for s in SIDES}
+    )
     _missing_since: float | None = None
     _implausible_since: float | None = None
     _last_dy: float | None = None
     _last_t: float = 0.0
+    _to_sensor: Rotation = None
 
     def hold_progress(self, t: float, hold_s: float) -> float:
         """How far (0..1) the most advanced hold is; 1 while pointing."""
@@ -175,10 +132,20 @@ class PointingDetector:
         implausible: str | None,
         config: PointbotConfig,
         touching: frozenset[Side] = frozenset(),
+        to_sensor: Rotation = None,
     ) -> Transition | None:
-        """Advances one frame. ``touching`` names the hands that touch another body."""
+        """Advances one frame. ``touching`` names the hands that touch another body.
+
+        ``rows`` are levelled joints when leveling is on; ``to_sensor`` rotates levelled
+        vectors back into sensor space (for the events' 3D ray).
+        """
         ray = config.detection.ray_method
-        self.readings = {side: read_arm(rows, tracking, side, ray) for side in SIDES}
+        self.readings = readings = {side: read_arm(rows, tracking, side, ray) for side in SIDES}
+        self._to_sensor = to_sensor
+        for side in SIDES:
+            reading = readings[side]
+            if reading.present:
+                self.histories[side].add(t, reading.elevation_deg, reading.extension)
         if self.gesture is not None:
             speed = self._speed_for(self.gesture.arm, rows, tracking, config, self.gesture.speed)
             return self._continue(t, speed, implausible, config)
@@ -224,8 +191,7 @@ class PointingDetector:
         completed: list[ArmReading] = []
         for side in SIDES:
             reading, hold = self.readings[side], self.holds[side]
-            in_band = reading.present and abs(reading.dy) <= det.tolerance_m
-            if not in_band:
+            if not in_band(reading, det):
                 hold.clear()
                 continue
             if hold.band_since is None:
@@ -261,8 +227,11 @@ class PointingDetector:
             # Kinect flags joints inferred for a few frames now and then, which must neither break
             # nor delay the hold; an arm it only guessed at for most of the hold is not a gesture.
             tracked_share = hold.tracked_frames / hold.frames
-            if not det.require_tracked_arm or tracked_share >= det.min_tracked_share:
-                completed.append(reading)
+            if det.require_tracked_arm and tracked_share < det.min_tracked_share:
+                continue
+            if det.require_rise and not self._rose(side, hold, reading, det):
+                continue
+            completed.append(reading)
         if not completed:
             holding = any(h.hold_since is not None for h in self.holds.values())
             self.phase = "holding" if holding else "idle"
@@ -287,6 +256,7 @@ class PointingDetector:
             emitted_heading_deg=heading,
             emitted_speed=speed,
         )
+        self._aim(gesture, reading)
         self.gesture, self.phase = gesture, "pointing"
         self._missing_since = self._implausible_since = None
         self._last_dy, self._last_t = reading.dy, t
@@ -313,13 +283,13 @@ class PointingDetector:
                 return self.end("implausible_body")
         else:
             self._implausible_since = None
-        if abs(reading.dy) > det.tolerance_m + det.release_hysteresis_m:
+        if not in_band(reading, det, margin=1.0):
             return self.end("hand_lowered")
         if det.require_extension and reading.extension < det.min_extension - _EXTENSION_HYSTERESIS:
             return self.end("arm_bent")
         previous_dy, previous_t = self._last_dy, self._last_t
         self._last_dy, self._last_t = reading.dy, t
-        if abs(reading.dy) > det.tolerance_m:
+        if not in_band(reading, det):
             # Inside the hysteresis margin the hand is on its way out: hold the last values.
             return None
         moving = (
@@ -334,6 +304,7 @@ class PointingDetector:
         gesture.direction = reading.direction
         gesture.heading_deg = heading_deg(reading.direction, config.sensor.yaw_deg)
         gesture.speed = speed
+        self._aim(gesture, reading)
         moved = heading_difference_deg(gesture.heading_deg, gesture.emitted_heading_deg)
         if (
             moved >= det.update_heading_deg
@@ -364,13 +335,33 @@ class PointingDetector:
             if (
                 not r.present
                 or r.arm_direction is None
-                or abs(r.dy) > det.tolerance_m + det.release_hysteresis_m
+                or not in_band(r, det, margin=1.0)
                 or r.extension < det.min_extension
                 or r.reach < det.min_reach_m
             ):
                 return False
         assert left.arm_direction is not None and right.arm_direction is not None
         return angle_between_deg(left.arm_direction, right.arm_direction) < det.symmetric_angle_deg
+
+    def _aim(self, gesture: Gesture, reading: ArmReading) -> None:
+        """The gesture's elevation and its 3D ray, turned back into sensor space."""
+        gesture.elevation_deg = reading.elevation_deg
+        if reading.ray_origin is not None and reading.ray_direction is not None:
+            gesture.ray_origin = rotate(self._to_sensor, reading.ray_origin)
+            gesture.ray_direction = rotate(self._to_sensor, reading.ray_direction)
+
+    def _rose(self, side: Side, hold: _ArmHold, reading: ArmReading, det: DetectionConfig) -> bool:
+        """Judged once per hold: did the arm swing up straight into its pose?"""
+        if hold.rose is None:
+            assert hold.hold_since is not None
+            straightness = rise_extension(
+                self.histories[side],
+                hold.hold_since - det.rise_window_s,
+                reading.elevation_deg,
+                det.rise_deg,
+            )
+            hold.rose = straightness is not None and straightness >= det.rise_min_extension
+        return hold.rose
 
     @staticmethod
     def _spread_deg(hold: _ArmHold, direction: tuple[float, float]) -> float:

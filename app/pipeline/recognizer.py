@@ -9,11 +9,14 @@ emit nothing, so a passer-by cannot take the robot over.
 Events are JSON-ready dicts::
 
     {"type": "pointing_started", "t": 3.2, "body_id": "1", "arm": "right",
-     "direction": [0.0, -1.0], "heading_deg": 0.0, "compass": "N", "speed": 2.5,
-     "detection_s": 1.0}
+     "direction": [0.0, -1.0], "elevation_deg": 17.0,
+     "ray": {"origin": [0.2, 0.4, 2.0], "direction": [0.0, 0.29, -0.96]},
+     "heading_deg": 0.0, "compass": "N", "speed": 2.5, "detection_s": 1.0}
 
 with ``type`` one of :data:`EVENT_TYPES`; ``pointing_ended`` adds ``reason`` and ``duration_s``,
-``operator_changed`` has ``previous``, ``tracking_lost`` has ``reason``.
+``operator_changed`` has ``previous``, ``tracking_lost`` has ``reason``. ``direction``,
+``heading_deg`` and ``elevation_deg`` are measured after leveling (against the world's vertical,
+see :mod:`app.pipeline.leveling`); ``ray`` is the 3D pointing ray in sensor space.
 
 The recognizer is pure: no clock, no I/O; time is the frames' ``t``. Replaying the same frames
 gives the same events.
@@ -21,18 +24,22 @@ gives the same events.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from app.config import PointbotConfig
+from app.config import DetectionConfig, PointbotConfig
+from app.pipeline.leveling import Leveler, TiltEstimator, spine_of
 from app.pipeline.one_euro import OneEuroFilter
 from app.pipeline.plausibility import count_tracked, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
 from app.pipeline.skeleton import Body, Frame, Joint
 
 Event = dict[str, Any]
+#: Longer than any adult's shoulder→hand distance (m): bounds the contact check's height band.
+_LONGEST_ARM_M = 0.9
 _HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
     ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
     ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
@@ -100,6 +107,7 @@ class Recognizer:
         self._tracks: dict[str, BodyTrack] = {}
         self._operator: str | None = None
         self._t: float | None = None
+        self._leveler = Leveler()
 
     @property
     def config(self) -> PointbotConfig:
@@ -117,10 +125,36 @@ class Recognizer:
     def operator_id(self) -> str | None:
         return self._operator
 
+    @property
+    def tilt(self) -> TiltEstimator:
+        """The running estimate of the sensor's tilt (used when ``sensor.level`` is auto)."""
+        return self._leveler.tilt
+
+    def sensor_tilt_deg(self) -> tuple[float, float] | None:
+        """``(pitch_deg, roll_deg)`` the skeletons are levelled by now; ``None``: not levelled."""
+        return self._leveler.angles()
+
     def reset(self) -> None:
         self._tracks.clear()
         self._operator = None
         self._t = None
+        self._leveler.reset()
+
+    def finish(self, t: float | None = None) -> list[Event]:
+        """Ends the stream: a gesture still live ends with reason ``end_of_stream``.
+
+        ``t`` defaults to the last frame's time. The tracks stay, so a caller that keeps going
+        anyway starts from idle.
+        """
+        end_t = t if t is not None else self._t
+        if end_t is None:
+            return []
+        events: list[Event] = []
+        for track in self._tracks.values():
+            ended = track.detector.end("end_of_stream")
+            if ended is not None and track.id == self._operator:
+                events.append(_pointing_event(ended, track.id, end_t))
+        return events
 
     def process(self, frame: Frame) -> list[Event]:
         """Advances every body by one frame; returns the events it caused, in order."""
@@ -134,6 +168,7 @@ class Recognizer:
                 track = self._tracks[body.id] = BodyTrack(body.id, t, t)
             self._observe(track, body, t)
             tracks.append(track)
+        self._level_tracks(t, tracks)
         contacts = self._contacts(tracks)
         for track in tracks:
             transition = self._detect(track, t, contacts.get(track.id, frozenset()))
@@ -211,9 +246,31 @@ class Recognizer:
             else None
         )
 
+    def _level_tracks(self, t: float, tracks: list[BodyTrack]) -> None:
+        """Turns this frame's joints into the world's vertical frame (``sensor.level``)."""
+        spines = []
+        if self._config.sensor.level == "auto":
+            spines = [
+                spine
+                for tr in tracks
+                if tr.rejected is None and (spine := spine_of(tr.rows, tr.states)) is not None
+            ]
+        level = self._leveler.update(t, self._config.sensor, spines)
+        if level is None:
+            return
+        for tr in tracks:
+            if tr.joints is not None:
+                tr.rows = (tr.joints @ level.T).tolist()
+
     def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
         return track.detector.update(
-            t, track.rows, track.states, track.rejected, self._config, touching
+            t,
+            track.rows,
+            track.states,
+            track.rejected,
+            self._config,
+            touching,
+            self._leveler.to_sensor,
         )
 
     def _contacts(self, tracks: list[BodyTrack]) -> dict[str, frozenset[Side]]:
@@ -225,7 +282,7 @@ class Recognizer:
         if len(people) < 2:
             return {}
         # Only a hand near shoulder height can start a gesture; most frames have none.
-        band = det.tolerance_m
+        band = _candidate_band_m(det)
         candidates = [
             (i, side, hand)
             for i, tr in enumerate(people)
@@ -302,10 +359,21 @@ class Recognizer:
             return
 
 
+def _candidate_band_m(det: DetectionConfig) -> float:
+    """Hand-minus-shoulder heights (m) within which a hand may start a gesture at all."""
+    if det.criterion == "height":
+        return det.tolerance_m
+    widest = max(abs(det.lowest_elevation_deg), abs(det.max_elevation_deg))
+    return _LONGEST_ARM_M * math.sin(math.radians(min(90.0, widest)))
+
+
 def _gesture_fields(gesture: Gesture) -> Event:
+    origin, ray = gesture.ray_origin, gesture.ray_direction
     return {
         "arm": gesture.arm,
         "direction": [gesture.direction[0], gesture.direction[1]],
+        "elevation_deg": gesture.elevation_deg,
+        "ray": {"origin": [origin[0], origin[1], origin[2]], "direction": [ray[0], ray[1], ray[2]]},
         "heading_deg": gesture.heading_deg,
         "compass": gesture.compass,
         "speed": gesture.speed,
