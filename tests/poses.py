@@ -82,17 +82,10 @@ def skeleton(
             elbow, hand = shoulder + elbow_offset, shoulder + hand_offset
             wrist = hand + (elbow - hand) * (HAND / (FOREARM + HAND))
         elif hand_y is not None:
-            # A hand raised in front of the body (north, −Z) to an exact height.
-            drop = hand_y - shoulder[1]
-            length = UPPER_ARM + FOREARM + HAND
-            s = max(-1.0, min(1.0, drop / length))
-            c = math.sqrt(1 - s * s)
-            d = np.array([0.0, s, -c])
-            elbow, wrist, hand = (
-                shoulder + UPPER_ARM * d,
-                shoulder + (UPPER_ARM + FOREARM) * d,
-                shoulder + length * d,
-            )
+            # The speed hand: raised in front of the body (north, −Z) to an exact height with the
+            # elbow bent, as people hold it (a straight arm raised forward would be a second
+            # pointing arm under the elevation criterion).
+            elbow, wrist, hand = speed_arm_points(shoulder, hand_y)
         else:
             elbow, wrist, hand = arm_points(shoulder, spec[0], spec[1])
         j[Joint[f"Elbow{side}"]], j[Joint[f"Wrist{side}"]], j[Joint[f"Hand{side}"]] = (
@@ -108,6 +101,27 @@ def skeleton(
         j[Joint[f"Ankle{side}"]] = at(sx, 0.08)
         j[Joint[f"Foot{side}"]] = at(sx, 0.03, -0.1)
     return Body.from_arrays(body_id, j)
+
+
+def speed_arm_points(shoulder: np.ndarray, hand_y: float) -> list[np.ndarray]:
+    """Elbow, wrist, hand of a bent arm whose hand is 0.25 m in front of the shoulder at
+    ``hand_y`` (clamped to what the arm reaches), the elbow below the shoulder→hand line."""
+    forearm = FOREARM + HAND
+    forward = 0.25
+    dy = hand_y - shoulder[1]
+    limit = math.sqrt(max(0.0, (0.98 * (UPPER_ARM + forearm)) ** 2 - forward**2))
+    dy = max(-limit, min(limit, dy))
+    hand = shoulder + np.array([0.0, dy, -forward])
+    d = float(np.linalg.norm(hand - shoulder))
+    u = (hand - shoulder) / d
+    # The perpendicular to u in the arm's vertical plane, pointing down.
+    n = np.array([0.0, -1.0, 0.0]) - u * (-u[1])
+    n = n / np.linalg.norm(n)
+    a = (UPPER_ARM**2 - forearm**2 + d * d) / (2 * d)
+    h = math.sqrt(max(0.0, UPPER_ARM**2 - a * a))
+    elbow = shoulder + a * u + h * n
+    wrist = hand + (elbow - hand) * (HAND / forearm)
+    return [elbow, wrist, hand]
 
 
 def frames(bodies_at: list[tuple[float, list[Body]]]) -> list[Frame]:

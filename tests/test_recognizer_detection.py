@@ -77,7 +77,13 @@ def test_pointing_event_contents() -> None:
         "compass",
         "speed",
         "detection_s",
+        "elevation_deg",
+        "ray",
     }
+    assert started["elevation_deg"] == pytest.approx(0.0, abs=1e-9)
+    # Level sensor: the ray is the shoulder→hand line, from the right shoulder toward +X.
+    assert started["ray"]["origin"] == pytest.approx([0.18, SHOULDER_Y, 2.0])
+    assert started["ray"]["direction"] == pytest.approx([1.0, 0.0, 0.0], abs=1e-9)
     assert started["compass"] == "E"
     assert started["speed"] == pytest.approx(3.25)
     assert started["t"] == pytest.approx(1.0)
@@ -372,17 +378,31 @@ def test_brief_inferred_episodes_neither_break_nor_delay_the_hold() -> None:
 
 def test_pushing_pose_vetoes_only_while_it_lasts() -> None:
     # Both arms straight ahead: pushing. The left arm drops at 1.5 s; the right arm then needs a
-    # fresh full hold, because the veto lasted longer than veto_grace_s.
+    # fresh full hold, because the veto lasted longer than veto_grace_s. (The rise check is off:
+    # the right arm never rose into its pose, see the next test.)
     def make(t: float) -> Body:
         left = (0.0, 90.0) if t < 1.5 else (None, 0.0)
         return skeleton(right=(0.0, 90.0), left=left)
 
     frames = hold_sequence(make, 4.0)
-    started = of_type(run(frames, "robust"), "pointing_started")
+    config = preset_config("robust").patched({"detection": {"require_rise": False}})
+    started = of_type(run(frames, config), "pointing_started")
     assert len(started) == 1
     # The last pushing frame is k = 44 (t = 1.467 s); the hold counts from there.
     assert started[0]["t"] == pytest.approx(44 / RATE + 1.0)
     assert started[0]["arm"] == "right"
+
+
+def test_an_arm_left_out_after_a_push_is_not_pointing() -> None:
+    # The same push under robust: the right arm stays out but never rose into the pose, so it is
+    # not a gesture; lowered and raised again, it is.
+    def make(t: float) -> Body:
+        left = (0.0, 90.0) if t < 1.5 else (None, 0.0)
+        right = (None, 0.0) if 3.0 <= t < 3.3 else (0.0, 90.0)
+        return skeleton(right=right, left=left)
+
+    started = of_type(run(hold_sequence(make, 5.0), "robust"), "pointing_started")
+    assert [e["t"] for e in started] == [pytest.approx(99 / RATE + 1.0)]
 
 
 def test_a_brief_symmetric_moment_only_delays() -> None:

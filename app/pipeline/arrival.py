@@ -43,20 +43,28 @@ class ArmHistory:
 
 
 def rise_extension(
-    history: ArmHistory, since_t: float, elevation_deg: float, rise_deg: float
+    history: ArmHistory, hold_since: float, window_s: float, elevation_deg: float, rise_deg: float
 ) -> float | None:
     """The straightness of the arm's rise into its pose, or ``None`` if it did not rise.
 
-    Walks back from the newest sample to ``since_t``. Returns the smallest extension
-    (shoulder→hand over the arm's length along its bones; 1 is straight) seen until the arm was
-    ``rise_deg`` below ``elevation_deg``; ``None`` when it never was that low in the window (the
-    hand came from level or from above). Extension rather than the shoulder→hand distance: the
-    sensor's estimate of a moving arm's length wobbles by a third on real recordings, while the
-    ratio of the straight line to the bones stays at 0.98–1.0 for a straight arm.
+    Walks back from the newest sample to ``window_s`` before ``hold_since``. Returns the
+    smallest extension (shoulder→hand over the arm's length along its bones; 1 is straight) seen
+    until the arm was ``rise_deg`` below ``elevation_deg``; ``None`` when it never was that low
+    in the window (the hand came from level or from above). Extension rather than the
+    shoulder→hand distance: the sensor's estimate of a moving arm's length wobbles by a third on
+    real recordings, while the ratio of the straight line to the bones stays at 0.98–1.0 for a
+    straight arm.
+
+    An arm with no history before its hold (first seen already in the pose: the sensor just
+    acquired the person) has no arrival to judge; it gets 1.0, the benefit of the doubt.
     """
+    samples = history.samples
+    if not samples or samples[0][0] >= hold_since:
+        return 1.0
+    since_t = hold_since - window_s
     target = elevation_deg - rise_deg
     smallest = 1.0
-    for t, elevation, extension in reversed(history.samples):
+    for t, elevation, extension in reversed(samples):
         if t < since_t:
             return None
         if extension < smallest:

@@ -335,7 +335,9 @@ class PointingDetector:
             if (
                 not r.present
                 or r.arm_direction is None
-                or not in_band(r, det, margin=1.0)
+                # Pushing keeps both hands at shoulder height: the paper's band, whatever the
+                # criterion (a speed hand raised in front is not half of a push).
+                or abs(r.dy) > det.tolerance_m + det.release_hysteresis_m
                 or r.extension < det.min_extension
                 or r.reach < det.min_reach_m
             ):
@@ -356,7 +358,8 @@ class PointingDetector:
             assert hold.hold_since is not None
             straightness = rise_extension(
                 self.histories[side],
-                hold.hold_since - det.rise_window_s,
+                hold.hold_since,
+                det.rise_window_s,
                 reading.elevation_deg,
                 det.rise_deg,
             )
