@@ -13,14 +13,15 @@ What is measured per trial, from the first ``pointing_started`` of the gesture:
   paper);
 - **recognizer error**: the same against the heading the arm really pointed at, i.e. what the
   recognizer itself adds;
-- **detection time**: the event's time minus the moment the hand really entered the shoulder
-  band (continuous ground truth), i.e. the hold time plus everything the sensor's frame rate and
-  the recognizer add;
+- **detection time**: the event's time minus the moment the arm really entered the band of the
+  config's own criterion (the paper's shoulder-height band, or the elevation band; continuous
+  ground truth), i.e. the hold time plus everything the sensor's frame rate and the recognizer
+  add;
 - **latency**: the event's time minus the time of the first delivered frame at which an ideal
   recognizer could have fired: one that sees the true joints, starts its hold at the first
-  delivered frame inside the band and fires at the first delivered frame ``hold_s`` later (on
-  the sensor's own, jittered timestamps). This is what the recognizer itself adds to the hold;
-  the issue's target is at most one frame.
+  delivered frame inside the band (by the same criterion) and fires at the first delivered
+  frame ``hold_s`` later (on the sensor's own, jittered timestamps). This is what the
+  recognizer itself adds to the hold; the target is at most one frame.
 
 A trial without a ``pointing_started`` is a miss; misses are counted, not averaged in.
 """
@@ -33,9 +34,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.config import PointbotConfig
+from app.config import DetectionConfig, PointbotConfig
 from app.device.synthetic import SensorNoise, Sway, SyntheticPerson, VirtualOperator
-from app.device.synthetic.operator import GestureTruth
+from app.device.synthetic.motions import PointingMotion
+from app.device.synthetic.operator import GestureTruth, gesture_truth
 from app.evaluation.variation import PoseVariation, TrialSpec, sample_trial
 from app.pipeline.geometry import heading_difference_deg
 from app.pipeline.recognizer import Recognizer
@@ -52,6 +54,9 @@ DIRECTIONS: dict[str, float] = {
     "NE": 45.0,
 }
 FPS = 30.0
+#: The band rendered trials' own truth follows (scoring recomputes it per config's criterion):
+#: wide enough for every arm the trial variations produce, floor pointing included.
+ELEVATION_BAND = DetectionConfig(floor_pointing=True, max_elevation_deg=60.0)
 
 Progress = Callable[[int], None]
 
@@ -63,6 +68,28 @@ class RenderedTrial:
     spec: TrialSpec
     frames: list[Frame]
     truth: GestureTruth
+    motion: PointingMotion | None = None
+    person: SyntheticPerson | None = None
+
+    def truth_for(self, config: PointbotConfig) -> GestureTruth | None:
+        """The ground truth by ``config``'s own criterion (height or elevation band).
+
+        ``None`` when the true arm never meets that criterion (a +20° arm and the paper's
+        ±13 cm band): an ideal recognizer by that criterion would never fire.
+        """
+        if self.motion is None or self.person is None:
+            return self.truth
+        try:
+            return gesture_truth(
+                self.motion,
+                self.person,
+                self.truth.t_start,
+                FPS,
+                intended_heading_deg=self.truth.intended_heading_deg,
+                band=config.detection,
+            )
+        except ValueError:
+            return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,13 +122,27 @@ def trial_specs(
     ]
 
 
-def render_trial(spec: TrialSpec, noise: SensorNoise | None = None) -> RenderedTrial:
-    """Idle for ``spec.idle_s`` (the filter settles, the body is seen), then one gesture."""
+def render_trial(
+    spec: TrialSpec,
+    noise: SensorNoise | None = None,
+    pitch_deg: float = 0.0,
+    roll_deg: float = 0.0,
+) -> RenderedTrial:
+    """Idle for ``spec.idle_s`` (the filter settles, the body is seen), then one gesture.
+
+    ``pitch_deg`` / ``roll_deg`` tilt the simulated sensor.
+    """
     person = SyntheticPerson(
         body_id="1", shape=spec.shape, placement=spec.placement, sway=Sway(seed=spec.seed)
     )
     operator = VirtualOperator(
-        person, fps=FPS, noise=SensorNoise() if noise is None else noise, seed=spec.seed
+        person,
+        fps=FPS,
+        noise=SensorNoise() if noise is None else noise,
+        seed=spec.seed,
+        pitch_deg=pitch_deg,
+        roll_deg=roll_deg,
+        band=ELEVATION_BAND,
     )
     frames = operator.idle(spec.idle_s, t0=0.0)
     gesture = operator.point(
@@ -114,16 +155,19 @@ def render_trial(spec: TrialSpec, noise: SensorNoise | None = None) -> RenderedT
         raise_s=spec.raise_s,
         hold_s=spec.hold_s,
     )
-    return RenderedTrial(spec, frames + gesture.frames, gesture.truth)
+    return RenderedTrial(spec, frames + gesture.frames, gesture.truth, gesture.motion, person)
 
 
-def ideal_detection_t(trial: RenderedTrial, hold_s: float) -> float:
+def ideal_detection_t(
+    trial: RenderedTrial, hold_s: float, truth: GestureTruth | None = None
+) -> float:
     """When an ideal recognizer fires on this trial's delivered frames (see the module doc).
 
     Frames are delivered on the grid ``k / FPS`` with timestamp jitter and the odd dropped frame;
-    the ground truth says which grid times have the hand inside the band.
+    the ground truth (by default the trial's; pass :meth:`RenderedTrial.truth_for` for another
+    criterion) says which grid times have the hand inside the band.
     """
-    truth = trial.truth
+    truth = truth or trial.truth
     first_inside: float | None = None
     for frame in trial.frames:
         grid_t = round(frame.t * FPS) / FPS
@@ -140,11 +184,16 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
     """Replays one trial through a fresh recognizer; scores its first pointing_started."""
     recognizer = Recognizer(config)
     spec, truth = trial.spec, trial.truth
+    band_truth = trial.truth_for(config)
     for frame in trial.frames:
         for event in recognizer.process(frame):
             if event["type"] != "pointing_started" or event["t"] < truth.t_start:
                 continue
-            ideal_t = ideal_detection_t(trial, config.detection.hold_s)
+            if band_truth is None:
+                ideal_t = band_enter = math.nan
+            else:
+                ideal_t = ideal_detection_t(trial, config.detection.hold_s, band_truth)
+                band_enter = band_truth.t_band_enter
             return TrialResult(
                 direction=spec.direction,
                 index=spec.index,
@@ -153,7 +202,7 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
                 recognizer_error_deg=heading_difference_deg(
                     event["heading_deg"], truth.heading_deg
                 ),
-                detection_s=event["t"] - truth.t_band_enter,
+                detection_s=event["t"] - band_enter,
                 recognizer_detection_s=float(event["detection_s"]),
                 latency_s=event["t"] - ideal_t,
                 arm=event["arm"],
@@ -163,11 +212,15 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
 
 
 def render_trials(
-    specs: Sequence[TrialSpec], noise: SensorNoise | None = None, progress: Progress | None = None
+    specs: Sequence[TrialSpec],
+    noise: SensorNoise | None = None,
+    progress: Progress | None = None,
+    pitch_deg: float = 0.0,
+    roll_deg: float = 0.0,
 ) -> list[RenderedTrial]:
     rendered = []
     for spec in specs:
-        rendered.append(render_trial(spec, noise))
+        rendered.append(render_trial(spec, noise, pitch_deg, roll_deg))
         if progress is not None:
             progress(1)
     return rendered

@@ -14,8 +14,12 @@ Where the default magnitudes come from (see docs/evaluation.md for the discussio
   reading error, so the pointer's own scatter is below it. The paper's mean absolute error
   of 3.59° is a Gaussian σ of about 4.5° for person and Kinect v1 together; 2° for the person
   alone sits below both bounds.
-- **elevation**, σ = 4° about the horizontal, clipped to ±9° so the hand stays in the paper's
-  13 cm shoulder band (the protocol says "hand at shoulder level"; at 0.54 m reach 9° is 8.4 cm).
+- **elevation**: taken from real people, not from the paper's instruction. Levelled to the
+  world's vertical, the arms of ten real NTU RGB+D "pointing to something" recordings rise
+  +7° to +38° above the horizontal (median about +17°): σ = 8° about +17°, clipped to 3–40°.
+  :meth:`PoseVariation.floor` points at a spot on the floor instead (30–40° down, as people
+  directing a robot do), and :meth:`PoseVariation.paper_pose` is the paper's "hand at shoulder
+  level" (σ = 4° about the horizontal, within ±9°).
 - **torso turn**: people turn the trunk part of the way towards a lateral target; modelled as
   15 % of the target's angle off straight ahead plus σ = 4° of random facing. The arm still
   points where it points (the hand is placed relative to its shoulder), but the head and the
@@ -47,8 +51,10 @@ class PoseVariation:
     """Magnitudes of the natural variation; ``PoseVariation.none()`` is the ideal person."""
 
     aim_sd_deg: float = 2.0
-    elevation_sd_deg: float = 4.0
-    elevation_max_deg: float = 9.0
+    elevation_mean_deg: float = 17.0
+    elevation_sd_deg: float = 8.0
+    elevation_min_deg: float = 3.0
+    elevation_max_deg: float = 40.0
     torso_turn_fraction: float = 0.15
     facing_sd_deg: float = 4.0
     position_sd_m: float = 0.03
@@ -60,10 +66,31 @@ class PoseVariation:
     right_handed_fraction: float = 0.9
 
     @classmethod
+    def paper_pose(cls) -> PoseVariation:
+        """The paper's instruction, "hand at shoulder level": 4° about the horizontal, ±9°."""
+        return cls(
+            elevation_mean_deg=0.0,
+            elevation_sd_deg=4.0,
+            elevation_min_deg=-9.0,
+            elevation_max_deg=9.0,
+        )
+
+    @classmethod
+    def floor(cls) -> PoseVariation:
+        """Pointing down at a spot on the floor, 30–40° below the horizontal."""
+        return cls(
+            elevation_mean_deg=-35.0,
+            elevation_sd_deg=3.0,
+            elevation_min_deg=-40.0,
+            elevation_max_deg=-30.0,
+        )
+
+    @classmethod
     def none(cls) -> PoseVariation:
-        """Every trial the same medium adult, square to the sensor, pointing perfectly."""
+        """Every trial the same medium adult, square to the sensor, pointing perfectly level."""
         return cls(
             aim_sd_deg=0.0,
+            elevation_mean_deg=0.0,
             elevation_sd_deg=0.0,
             torso_turn_fraction=0.0,
             facing_sd_deg=0.0,
@@ -132,8 +159,8 @@ def sample_trial(
     aim = float(rng.normal(0.0, variation.aim_sd_deg))
     elevation = float(
         np.clip(
-            rng.normal(0.0, variation.elevation_sd_deg),
-            -variation.elevation_max_deg,
+            rng.normal(variation.elevation_mean_deg, variation.elevation_sd_deg),
+            variation.elevation_min_deg,
             variation.elevation_max_deg,
         )
     )

@@ -82,6 +82,9 @@ class _ArmHold:
     vetoed_since: float | None = None
     sum_x: float = 0.0
     sum_z: float = 0.0
+    late_x: float = 0.0
+    late_z: float = 0.0
+    """Sum of the directions over the hold's second half: what the gesture starts with."""
     frames: int = 0
     tracked_frames: int = 0
     rose: bool | None = None
@@ -95,6 +98,7 @@ class _ArmHold:
         self.hold_since = t
         self.vetoed_since = None
         self.sum_x, self.sum_z = direction
+        self.late_x = self.late_z = 0.0
         self.frames = self.tracked_frames = 0
 
 
@@ -222,6 +226,9 @@ class PointingDetector:
             hold.vetoed_since = None
             hold.frames += 1
             hold.tracked_frames += reading.tracked
+            if t - hold.hold_since >= 0.5 * det.hold_s:
+                hold.late_x += direction[0]
+                hold.late_z += direction[1]
             if t - hold.hold_since < det.hold_s - _TIME_EPSILON_S:
                 continue
             # Kinect flags joints inferred for a few frames now and then, which must neither break
@@ -245,6 +252,11 @@ class PointingDetector:
         assert direction is not None
         hold = self.holds[reading.side]
         assert hold.band_since is not None
+        # The held direction averaged over the hold's second half: sensor jitter on the hand
+        # is a few millimetres per frame, several degrees on a short arm pointing at the sensor.
+        norm = math.hypot(hold.late_x, hold.late_z)
+        if norm > 0.0:
+            direction = (hold.late_x / norm, hold.late_z / norm)
         heading = heading_deg(direction, config.sensor.yaw_deg)
         gesture = Gesture(
             arm=reading.side,

@@ -18,6 +18,7 @@ from typing import Literal, Protocol
 
 import numpy as np
 
+from app.device.synthetic.arm_actions import ONE_ARM_KINDS, cycle_s, one_arm_offset
 from app.device.synthetic.body_model import (
     BodyShape,
     Placement,
@@ -176,7 +177,18 @@ class PointingMotion:
 
 
 ActionKind = Literal[
-    "clapping", "reading", "carrying", "pushing", "waving", "boxing", "brushing_teeth"
+    "clapping",
+    "reading",
+    "carrying",
+    "pushing",
+    "waving",
+    "boxing",
+    "brushing_teeth",
+    "push_one_arm",
+    "pull",
+    "throw",
+    "reach_take",
+    "show",
 ]
 ACTION_KINDS: tuple[ActionKind, ...] = (
     "clapping",
@@ -186,6 +198,7 @@ ACTION_KINDS: tuple[ActionKind, ...] = (
     "waving",
     "boxing",
     "brushing_teeth",
+    *ONE_ARM_KINDS,
 )
 
 
@@ -257,6 +270,8 @@ class EverydayAction:
         return None, one
 
     def pose(self, t: float, shape: BodyShape, placement: Placement) -> Pose:
+        if self.kind in ONE_ARM_KINDS:
+            return self._one_arm_pose(t, shape, placement)
         blend = minimum_jerk(t / self.ramp_s) * (
             1.0 - minimum_jerk((t - (self.duration_s - self.ramp_s)) / self.ramp_s)
         )
@@ -270,6 +285,20 @@ class EverydayAction:
             rest = rest_hand_offset(shape, placement, side)  # type: ignore[arg-type]
             out.append(rest + blend * (target - rest))
         return Pose(left_hand=out[0], right_hand=out[1])
+
+
+    def _one_arm_pose(self, t: float, shape: BodyShape, placement: Placement) -> Pose:
+        """Whole cycles of a one-armed action (:mod:`.arm_actions`); the other arm hangs."""
+        kind = self.kind
+        assert kind in ONE_ARM_KINDS
+        period = cycle_s(kind, shape)  # type: ignore[arg-type]
+        cycles = max(1, int(self.duration_s // period))
+        if t < 0.0 or t >= cycles * period:
+            return Pose()
+        hand = one_arm_offset(kind, t, shape, placement, self.arm)  # type: ignore[arg-type]
+        if self.arm == "left":
+            return Pose(left_hand=hand)
+        return Pose(right_hand=hand)
 
 
 @dataclass(frozen=True, slots=True)

@@ -16,10 +16,12 @@ continuous recording.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from app.config import DetectionConfig
 from app.device.synthetic.body_model import Side
 from app.device.synthetic.motions import Idle, Motion, PointingMotion, speed_hand_offset
 from app.device.synthetic.person import SyntheticPerson, frame_times
@@ -76,6 +78,8 @@ class RenderedGesture:
     truth: GestureTruth
     #: Where the next rendering should start to continue this stream (t0 + frames × 1/fps).
     t_next: float
+    #: The motion rendered, for ground truth by other criteria (:func:`gesture_truth`).
+    motion: PointingMotion | None = None
 
 
 def band_offset(motion: PointingMotion, person: SyntheticPerson, t: float) -> float:
@@ -84,6 +88,28 @@ def band_offset(motion: PointingMotion, person: SyntheticPerson, t: float) -> fl
     hand = pose.hand(motion.arm)
     assert hand is not None
     return float(hand[1])
+
+
+def arm_elevation_deg(motion: PointingMotion, person: SyntheticPerson, t: float) -> float:
+    """The pointing arm's true shoulder→hand angle above the horizontal at ``t`` (deg)."""
+    pose = motion.pose(t, person.shape, person.placement)
+    hand = pose.hand(motion.arm)
+    assert hand is not None
+    return math.degrees(math.atan2(float(hand[1]), math.hypot(float(hand[0]), float(hand[2]))))
+
+
+def _inside_predicate(
+    motion: PointingMotion,
+    person: SyntheticPerson,
+    tolerance_m: float,
+    band: DetectionConfig | None,
+) -> Callable[[float], bool]:
+    """Whether the true arm is "raised to point" at ``t``, by the band ``band`` describes."""
+    if band is None or band.criterion == "height":
+        tolerance = tolerance_m if band is None else band.tolerance_m
+        return lambda t: abs(band_offset(motion, person, t)) <= tolerance
+    low, high = band.lowest_elevation_deg, band.max_elevation_deg
+    return lambda t: low <= arm_elevation_deg(motion, person, t) <= high
 
 
 def _crossing(f, lo: float, hi: float) -> float:  # type: ignore[no-untyped-def]
@@ -106,18 +132,25 @@ def gesture_truth(
     fps: float = 30.0,
     tolerance_m: float = DEFAULT_TOLERANCE_M,
     intended_heading_deg: float | None = None,
+    band: DetectionConfig | None = None,
 ) -> GestureTruth:
-    """Ground truth of a pointing motion started at ``t0``, from the motion itself."""
+    """Ground truth of a pointing motion started at ``t0``, from the motion itself.
 
-    def inside(t: float) -> bool:
-        return abs(band_offset(motion, person, t)) <= tolerance_m
-
+    The "band" is the paper's ±``tolerance_m`` shoulder band, or, with ``band`` given, the
+    criterion that detection config uses (its height band or its elevation band).
+    """
+    inside = _inside_predicate(motion, person, tolerance_m, band)
     raise_end = motion.raise_s
     lower_at = motion.raise_s + motion.hold_s
     if not inside(raise_end + 1e-9):
+        where = (
+            f"the ±{tolerance_m} m shoulder band"
+            if band is None or band.criterion == "height"
+            else f"the {band.lowest_elevation_deg}..{band.max_elevation_deg}° elevation band"
+        )
         raise ValueError(
-            f"elevation {motion.elevation_deg}° keeps the hand out of the ±{tolerance_m} m "
-            "shoulder band: this gesture would never be detected"
+            f"elevation {motion.elevation_deg}° keeps the arm out of {where}: "
+            "this gesture would never be detected"
         )
     steps = np.linspace(0.0, raise_end, 200)
     first = next(i for i, t in enumerate(steps) if inside(float(t)))
@@ -165,12 +198,27 @@ class VirtualOperator:
         noise: SensorNoise | None = None,
         seed: int = 0,
         tolerance_m: float = DEFAULT_TOLERANCE_M,
+        pitch_deg: float = 0.0,
+        roll_deg: float = 0.0,
+        band: DetectionConfig | None = None,
     ) -> None:
-        """``noise=None`` renders clean frames; pass ``SensorNoise()`` for a real-looking stream."""
+        """``noise=None`` renders clean frames; pass ``SensorNoise()`` for a real-looking stream.
+
+        ``pitch_deg`` / ``roll_deg`` tilt the simulated sensor (see :class:`SensorModel`);
+        ``band`` is the criterion the ground truth's band entry and exit follow (default: the
+        paper's ±``tolerance_m`` height band).
+        """
         self.person = person or SyntheticPerson()
         self.fps = fps
         self.tolerance_m = tolerance_m
-        self.sensor = SensorModel(noise, seed) if noise is not None else None
+        self.band = band
+        if noise is None and (pitch_deg or roll_deg):
+            noise = SensorNoise.none()
+        self.sensor = (
+            SensorModel(noise, seed, pitch_deg=pitch_deg, roll_deg=roll_deg)
+            if noise is not None
+            else None
+        )
 
     def render(
         self, motion: Motion | None, t0: float, duration_s: float | None = None
@@ -223,7 +271,13 @@ class VirtualOperator:
             lower_s=lower_s,
         )
         truth = gesture_truth(
-            motion, self.person, t0, self.fps, self.tolerance_m, intended_heading_deg=heading_deg
+            motion,
+            self.person,
+            t0,
+            self.fps,
+            self.tolerance_m,
+            intended_heading_deg=heading_deg,
+            band=self.band,
         )
         frames = self.render(motion, t0)
-        return RenderedGesture(frames, truth, self.next_t(t0, motion.duration_s))
+        return RenderedGesture(frames, truth, self.next_t(t0, motion.duration_s), motion)

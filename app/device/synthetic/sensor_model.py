@@ -13,7 +13,9 @@ time:
   filter cannot remove); not measurable without ground truth, so an assumption (1 cm);
 - **inferred joints**: per joint a two-state Markov chain (tracked ↔ inferred) with the group's
   stationary fraction and mean episode length; inferred joints get an extra error;
-- **untracked joints** (NaN, state 0), **dropped frames** and **timestamp jitter**.
+- **untracked joints** (NaN, state 0), **dropped frames** and **timestamp jitter**;
+- optionally a **tilted sensor** (``pitch_deg``, ``roll_deg``): real sensors are rarely level
+  (NTU RGB+D's setup 1 is pitched down 10–17°).
 
 :meth:`SensorModel.apply` is stateful (bias per body, Markov state per joint); use one model per
 stream and reset it (or make a new one) to reproduce a stream.
@@ -27,6 +29,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from app.device.jitter import GROUP_OF_JOINT, JOINT_GROUPS, ma1_d2_variance
+from app.pipeline.leveling import leveling_rotation, up_from_angles
 from app.pipeline.skeleton import INFERRED, NOT_TRACKED, NUM_JOINTS, TRACKED, Body, Frame
 
 #: Per-axis jitter σ (m) per joint group, measured on the NTU samples (pooled, 447 frames).
@@ -143,9 +146,24 @@ class SensorNoise:
 class SensorModel:
     """Applies :class:`SensorNoise` to a stream of clean frames, reproducibly from ``seed``."""
 
-    def __init__(self, noise: SensorNoise | None = None, seed: int = 0) -> None:
+    def __init__(
+        self,
+        noise: SensorNoise | None = None,
+        seed: int = 0,
+        pitch_deg: float = 0.0,
+        roll_deg: float = 0.0,
+    ) -> None:
+        """``pitch_deg`` / ``roll_deg`` tilt the simulated sensor (the conventions of
+        :mod:`app.pipeline.leveling`: pitch positive nose-down, roll positive clockwise seen from
+        behind); the clean frames are in a level sensor's space and come out in the tilted one's.
+        """
         self.noise = noise or SensorNoise()
         self.seed = seed
+        self.pitch_deg, self.roll_deg = pitch_deg, roll_deg
+        self._to_camera: np.ndarray | None = None
+        if pitch_deg or roll_deg:
+            # leveling_rotation maps the camera's view of up onto +Y; its transpose tilts.
+            self._to_camera = leveling_rotation(up_from_angles(pitch_deg, roll_deg)).T
         self.reset()
 
     def reset(self) -> None:
@@ -198,7 +216,8 @@ class SensorModel:
         inferred = self._inferred[body.id]
         u = rng.random(NUM_JOINTS)
         inferred[:] = np.where(inferred, u >= self._p_leave, u < self._p_enter)
-        joints = body.joints + self._bias[body.id]
+        joints = body.joints if self._to_camera is None else body.joints @ self._to_camera.T
+        joints = joints + self._bias[body.id]
         e = rng.normal(0.0, 1.0, (NUM_JOINTS, 3))
         if body.id in self._previous_e:
             smoothed = e + self._smoothing[:, None] * self._previous_e[body.id]
