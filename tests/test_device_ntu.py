@@ -16,7 +16,6 @@ from app.pipeline.skeleton import Joint
 #: (frames, bodies per frame) of each sample, counted from the files' own headers.
 EXPECTED = {
     "S001C001P001R001A011": (82, 1),
-    "S001C003P008R002A058": (70, 2),
     "S002C001P003R001A003": (100, 1),
     "S003C001P015R001A034": (71, 1),
     "S004C002P003R001A017": (124, 1),

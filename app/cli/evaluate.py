@@ -17,8 +17,22 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from app.config import PRESETS
 from app.device.recordings import RecordingFormat
 from app.evaluation.negatives import evaluate_negatives
-from app.evaluation.report import accuracy_table, compare_table, negatives_table, target_lines
-from app.evaluation.runs import RAY_METHODS, accuracy_config, compare_configs, prepare, run_accuracy
+from app.evaluation.report import (
+    accuracy_table,
+    compare_table,
+    negatives_table,
+    scenarios_table,
+    target_lines,
+)
+from app.evaluation.runs import (
+    RAY_METHODS,
+    SCENARIOS,
+    accuracy_config,
+    compare_configs,
+    prepare,
+    run_accuracy,
+    run_scenarios,
+)
 from app.frame_format import FrameFormatError
 
 eval_app = typer.Typer(
@@ -119,6 +133,13 @@ def accuracy(
             help="Run every ray method under both presets on the same trials and print one table.",
         ),
     ] = False,
+    scenarios: Annotated[
+        bool,
+        typer.Option(
+            "--scenarios/--no-scenarios",
+            help="Also run a tilted sensor and floor targets (not with --compare).",
+        ),
+    ] = True,
 ) -> None:
     """The paper's protocol: 1 m from the sensor, 7 directions, TRIALS synthetic people each."""
     _check_choice(preset, list(PRESETS), "--preset")
@@ -138,6 +159,9 @@ def accuracy(
             runs.append(summary)
             results_of_first = results if results_of_first is None else results_of_first
     assert results_of_first is not None
+    if scenarios and not compare:
+        with _progress(err, count * len(SCENARIOS), "other conditions") as bar:
+            runs[0]["scenarios"] = run_scenarios(trials, seed, configs[0], progress=bar.advance)
     if plots is not None:
         from app.evaluation.plots import PlotsUnavailable, write_plots
 
@@ -164,6 +188,8 @@ def accuracy(
     out.print(accuracy_table(runs[0]))
     for line in target_lines(runs[0]):
         out.print(line)
+    if "scenarios" in runs[0]:
+        out.print(scenarios_table(runs[0]["scenarios"]))
 
 
 @eval_app.command("negatives")
@@ -198,3 +224,66 @@ def negatives(
         print(json.dumps(result, indent=2))
         return
     _stdout_console().print(negatives_table(result))
+
+
+@eval_app.command("real")
+def real(
+    files: Annotated[
+        list[Path] | None,
+        typer.Argument(
+            help="Real pointing recordings (.skeleton or .jsonl); default: the NTU A031 clips "
+            "in tests/data/ntu-pointing.",
+            exists=True,
+            dir_okay=False,
+        ),
+    ] = None,
+    negatives: Annotated[
+        list[Path] | None,
+        typer.Option(
+            "--negatives",
+            help="Real non-pointing recordings (repeatable); default: tests/data/ntu.",
+            exists=True,
+            dir_okay=False,
+        ),
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    plots: Annotated[
+        Path | None,
+        typer.Option("--plots", help="Write the trade-off plot (PNG) here.", file_okay=False),
+    ] = None,
+) -> None:
+    """Recall on real pointing, false events on real negatives, and the trade-off sweep."""
+    from app.evaluation.real import SWEEP, evaluate_real
+    from app.evaluation.real_report import (
+        negatives_table as real_negatives_table,
+    )
+    from app.evaluation.real_report import positives_table, tradeoff_table, write_tradeoff_plot
+
+    err = Console(stderr=True)
+    with _progress(err, len(SWEEP), "trade-off sweep") as bar:
+        try:
+            result = evaluate_real(
+                files or None,
+                negatives or None,
+                on_warning=lambda m: err.print(f"warning: {m}", highlight=False),
+                progress=bar.advance,
+            )
+        except (FrameFormatError, OSError, ValueError) as error:
+            err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False, soft_wrap=True)
+            raise typer.Exit(code=2) from None
+    if plots is not None:
+        from app.evaluation.plots import PlotsUnavailable
+
+        try:
+            path = write_tradeoff_plot(result["tradeoff"], plots)
+        except PlotsUnavailable as error:
+            err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False, soft_wrap=True)
+            raise typer.Exit(code=2) from None
+        err.print(f"wrote {escape(str(path))}", highlight=False)
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    out = _stdout_console()
+    out.print(positives_table(result))
+    out.print(real_negatives_table(result))
+    out.print(tradeoff_table(result["tradeoff"]))

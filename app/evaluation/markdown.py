@@ -22,7 +22,7 @@ from app.evaluation.protocol import FPS, RenderedTrial
 from app.evaluation.runs import prepare, run_accuracy, run_compare
 from app.evaluation.summary import PAPER_MEAN_ERROR_DEG, PAPER_MEDIAN_ERROR_DEG
 
-NTU_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "ntu"
+NTU_DIR = Path(__file__).resolve().parents[2] / "tests" / "data" / "ntu"
 
 #: Config variants that explain where the robust preset's detection latency comes from.
 DIAGNOSIS: tuple[tuple[str, dict[str, Any]], ...] = (

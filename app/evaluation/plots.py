@@ -17,7 +17,7 @@ class PlotsUnavailable(RuntimeError):
     """matplotlib is not installed."""
 
 
-def _pyplot():  # type: ignore[no-untyped-def]
+def pyplot():  # type: ignore[no-untyped-def]
     try:
         import matplotlib
 
@@ -34,7 +34,7 @@ def write_plots(
     results: Sequence[TrialResult], directory: Path, title: str = "", hold_s: float = 1.0
 ) -> list[Path]:
     """Writes ``error_by_direction.png`` and ``detection_by_direction.png``; returns the paths."""
-    plt = _pyplot()
+    plt = pyplot()
     directory.mkdir(parents=True, exist_ok=True)
     names = [n for n in DIRECTIONS if any(r.direction == n for r in results)]
     detected = [r for r in results if r.detected]

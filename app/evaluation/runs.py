@@ -33,8 +33,60 @@ def prepare(
     seed: int,
     variation: PoseVariation | None = None,
     progress: Progress | None = None,
+    pitch_deg: float = 0.0,
+    roll_deg: float = 0.0,
 ) -> list[RenderedTrial]:
-    return render_trials(trial_specs(trials, seed, variation), progress=progress)
+    return render_trials(
+        trial_specs(trials, seed, variation),
+        progress=progress,
+        pitch_deg=pitch_deg,
+        roll_deg=roll_deg,
+    )
+
+
+#: Other conditions ``eval accuracy`` runs the protocol under, besides the level sensor:
+#: (name, pose variation, sensor pitch, sensor roll, config patch).
+TILT_PITCH_DEG, TILT_ROLL_DEG = 15.0, 3.0
+SCENARIOS: tuple[tuple[str, PoseVariation, float, float, dict[str, Any]], ...] = (
+    ("tilted sensor (pitch 15°, roll 3°)", PoseVariation(), TILT_PITCH_DEG, TILT_ROLL_DEG, {}),
+    (
+        "floor targets (30–40° down, floor_pointing on)",
+        PoseVariation.floor(),
+        0.0,
+        0.0,
+        {"detection": {"floor_pointing": True}},
+    ),
+    (
+        "floor targets, tilted sensor",
+        PoseVariation.floor(),
+        TILT_PITCH_DEG,
+        TILT_ROLL_DEG,
+        {"detection": {"floor_pointing": True}},
+    ),
+)
+
+
+def run_scenarios(
+    trials: int, seed: int, config: PointbotConfig, progress: Progress | None = None
+) -> list[dict[str, Any]]:
+    """The protocol under each of :data:`SCENARIOS`, with ``config`` plus the scenario's patch."""
+    out = []
+    for name, variation, pitch, roll, patch in SCENARIOS:
+        rendered = prepare(trials, seed, variation, pitch_deg=pitch, roll_deg=roll)
+        scenario_config = config.patched(patch) if patch else config
+        summary, _ = run_accuracy(rendered, scenario_config, progress)
+        out.append(
+            {
+                "name": name,
+                "preset": config.preset,
+                "sensor_pitch_deg": pitch,
+                "sensor_roll_deg": roll,
+                "elevation_deg": [variation.elevation_min_deg, variation.elevation_max_deg],
+                "overall": summary["overall"],
+                "targets": summary["targets"],
+            }
+        )
+    return out
 
 
 def run_accuracy(

@@ -25,6 +25,9 @@ PAPER_OVERALL_MEAN_DEG = 3.59
 PAPER_OVERALL_SD_DEG = 2.18
 #: Table 2: the mean time to detect and compute a gesture, over all 70 trials.
 PAPER_MEAN_DETECTION_S = 0.39
+#: pointbot's own goal for the overall mean error (deg), both against the intended target and
+#: against the arm's true direction.
+GOAL_MEAN_ERROR_DEG = 2.0
 
 
 def _stat(values: Sequence[float], fn: Any) -> float | None:
@@ -71,6 +74,7 @@ def summarize(results: Sequence[TrialResult], hold_s: float, fps: float = 30.0) 
     }
     overall = group_figures(results)
     mean_error = overall["mean_error_deg"]
+    recognizer_error = overall["mean_recognizer_error_deg"]
     mean_latency = overall["mean_latency_s"]
     return {
         "directions": directions,
@@ -79,6 +83,10 @@ def summarize(results: Sequence[TrialResult], hold_s: float, fps: float = 30.0) 
             "paper_mean_error_deg": PAPER_OVERALL_MEAN_DEG,
             "mean_error_below_paper": mean_error is not None
             and mean_error < PAPER_OVERALL_MEAN_DEG,
+            "goal_error_deg": GOAL_MEAN_ERROR_DEG,
+            "error_below_goal": mean_error is not None and mean_error < GOAL_MEAN_ERROR_DEG,
+            "recognizer_error_below_goal": recognizer_error is not None
+            and recognizer_error < GOAL_MEAN_ERROR_DEG,
             "hold_s": hold_s,
             "latency_limit_s": round(1.0 / fps, 4),
             "latency_within_limit": mean_latency is not None and mean_latency <= 1.0 / fps + 1e-9,

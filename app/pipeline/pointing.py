@@ -38,6 +38,8 @@ Phase = Literal["idle", "holding", "pointing"]
 
 #: Timestamps are floats; a hold of exactly ``hold_s`` must count even after rounding.
 _TIME_EPSILON_S = 1e-6
+#: The gesture's first direction is the mean over this last part of the hold (s).
+_LATE_WINDOW_S = 0.3
 #: A live gesture ends as "arm_bent" only when the extension falls this far below the minimum.
 _EXTENSION_HYSTERESIS = 0.1
 
@@ -84,7 +86,7 @@ class _ArmHold:
     sum_z: float = 0.0
     late_x: float = 0.0
     late_z: float = 0.0
-    """Sum of the directions over the hold's second half: what the gesture starts with."""
+    """Sum of the directions over the hold's last ``_LATE_WINDOW_S``: the gesture's start."""
     frames: int = 0
     tracked_frames: int = 0
     rose: bool | None = None
@@ -226,7 +228,7 @@ class PointingDetector:
             hold.vetoed_since = None
             hold.frames += 1
             hold.tracked_frames += reading.tracked
-            if t - hold.hold_since >= 0.5 * det.hold_s:
+            if t - hold.hold_since >= det.hold_s - _LATE_WINDOW_S:
                 hold.late_x += direction[0]
                 hold.late_z += direction[1]
             if t - hold.hold_since < det.hold_s - _TIME_EPSILON_S:
@@ -252,8 +254,9 @@ class PointingDetector:
         assert direction is not None
         hold = self.holds[reading.side]
         assert hold.band_since is not None
-        # The held direction averaged over the hold's second half: sensor jitter on the hand
-        # is a few millimetres per frame, several degrees on a short arm pointing at the sensor.
+        # The held direction averaged over the hold's last moments: sensor jitter on the hand is
+        # a few millimetres per frame, several degrees on a short arm pointing at the sensor;
+        # a longer average would lag real people, whose arms drift by 10° or more while held.
         norm = math.hypot(hold.late_x, hold.late_z)
         if norm > 0.0:
             direction = (hold.late_x / norm, hold.late_z / norm)

@@ -286,7 +286,6 @@ class EverydayAction:
             out.append(rest + blend * (target - rest))
         return Pose(left_hand=out[0], right_hand=out[1])
 
-
     def _one_arm_pose(self, t: float, shape: BodyShape, placement: Placement) -> Pose:
         """Whole cycles of a one-armed action (:mod:`.arm_actions`); the other arm hangs."""
         kind = self.kind
