@@ -60,6 +60,9 @@ def detect(
                 for event in recognizer.process(frame):
                     pointing += event["type"] == "pointing_started"
                     out.write(json.dumps({**event, "source": path.name}) + "\n")
+            # A file that ends mid-gesture still closes it (reason "end_of_stream").
+            for event in recognizer.finish():
+                out.write(json.dumps({**event, "source": path.name}) + "\n")
         except (FrameFormatError, OSError, ValueError) as error:
             err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
             failed = True

@@ -91,11 +91,16 @@ def leveling_rotation(up: tuple[float, float, float] | np.ndarray) -> np.ndarray
 
 @dataclass(slots=True)
 class TiltEstimator:
-    """Running estimate of the world's up in camera space from standing people's spines."""
+    """Running estimate of the world's up in camera space from standing people's spines.
+
+    Plain floats, not numpy: it runs once per frame and numpy's per-call overhead on 3-vectors
+    would cost more than the arithmetic.
+    """
 
     time_constant_s: float = TIME_CONSTANT_S
-    _sum: np.ndarray | None = None
-    _weight: float = 0.0
+    _sx: float = 0.0
+    _sy: float = 0.0
+    _sz: float = 0.0
     _evidence_s: float = 0.0
     _last_t: float | None = None
     _up: tuple[float, float, float] | None = None
@@ -113,7 +118,7 @@ class TiltEstimator:
         return None if up is None else angles_from_up(up)
 
     def reset(self) -> None:
-        self._sum, self._weight, self._evidence_s = None, 0.0, 0.0
+        self._sx = self._sy = self._sz = self._evidence_s = 0.0
         self._last_t = self._up = None
         self.samples = self.rejected = 0
 
@@ -121,7 +126,9 @@ class TiltEstimator:
         """Adds one frame's spines: ``(SpineBase, SpineShoulder)`` positions of plausible bodies."""
         dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
         self._last_t = t
-        accepted = []
+        established = self._up is not None and self._evidence_s >= MIN_EVIDENCE_S
+        fx = fy = fz = 0.0
+        accepted = 0
         for base, top in spines:
             dx, dy, dz = top[0] - base[0], top[1] - base[1], top[2] - base[2]
             length = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -132,24 +139,27 @@ class TiltEstimator:
             if uy < _MIN_COS_TILT:
                 self.rejected += 1
                 continue
-            if self._up is not None and self._evidence_s >= MIN_EVIDENCE_S:
+            if established:
+                assert self._up is not None
                 ex, ey, ez = self._up
                 if ux * ex + uy * ey + uz * ez < _MIN_COS_OUTLIER:
                     self.rejected += 1
                     continue
-            accepted.append((ux, uy, uz))
+            fx, fy, fz = fx + ux, fy + uy, fz + uz
+            accepted += 1
         if not accepted:
             return
         decay = math.exp(-dt / self.time_constant_s) if dt > 0.0 else 1.0
-        frame = np.mean(np.asarray(accepted), axis=0)
-        self._sum = frame if self._sum is None else self._sum * decay + frame
-        self._weight = self._weight * decay + 1.0
-        self._evidence_s += dt if self.samples else 0.0
-        self.samples += len(accepted)
-        norm = float(np.linalg.norm(self._sum))
+        n = float(accepted)
+        self._sx = self._sx * decay + fx / n
+        self._sy = self._sy * decay + fy / n
+        self._sz = self._sz * decay + fz / n
+        if self.samples:
+            self._evidence_s += dt
+        self.samples += accepted
+        norm = math.sqrt(self._sx * self._sx + self._sy * self._sy + self._sz * self._sz)
         if norm > 0.0:
-            v = self._sum / norm
-            self._up = (float(v[0]), float(v[1]), float(v[2]))
+            self._up = (self._sx / norm, self._sy / norm, self._sz / norm)
 
 
 def spine_of(rows: list[list[float]], states: list[int]) -> tuple[list[float], list[float]] | None:
