@@ -103,7 +103,7 @@ class DetectionConfig(_Section):
         description="Robust: how long (s) before the hold started to look for the rise.",
     )
     rise_min_extension: float = Field(
-        0.8,
+        0.85,
         ge=0.0,
         le=1.0,
         description="Robust: during the rise the arm's extension (shoulder→hand over its bones) "

@@ -9,7 +9,7 @@ import pytest
 
 from app.config import preset_config
 from app.device.source import iter_frames
-from app.device.synthetic import SensorNoise
+from app.device.synthetic import ACTION_KINDS, SensorNoise
 from app.device.synthetic.scenarios import SCENARIOS, ScenarioSource, make_scenario
 from app.pipeline.recognizer import Recognizer
 
@@ -69,8 +69,9 @@ def test_with_the_sensor_model_every_gesture_is_still_caught(name: str, smoothed
 
 def test_everyday_actions_fool_the_paper_but_not_robust() -> None:
     scenario = make_scenario("everyday")
-    assert len(scenario.negatives) == 7 and not scenario.truth
-    assert len(started_events(scenario, "paper")) == 7  # one per action
+    assert len(scenario.negatives) == len(ACTION_KINDS) and not scenario.truth
+    # One per action, except the reach for something at chest height (below the paper's band).
+    assert len(started_events(scenario, "paper")) == len(ACTION_KINDS) - 1
     assert started_events(scenario, "robust") == []
     noisy = make_scenario("everyday", noise=SensorNoise(), seed=5)
     assert started_events(noisy, "robust") == []

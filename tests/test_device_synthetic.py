@@ -19,6 +19,7 @@ from app.device.synthetic import (
     minimum_jerk,
     natural_arm,
 )
+from app.device.synthetic.arm_actions import ONE_ARM_KINDS
 from app.device.synthetic.body_model import Pose, forward_kinematics, heading_vector
 from app.device.synthetic.motions import speed_hand_offset
 from app.pipeline.skeleton import ARM_JOINTS, BONES, Joint
@@ -134,12 +135,23 @@ def test_gesture_out_of_the_band_is_refused() -> None:
 @pytest.mark.parametrize("kind", ACTION_KINDS)
 def test_everyday_actions_bring_a_hand_into_the_shoulder_band(kind: str) -> None:
     """These are negatives *because* they fool the paper's criterion: a hand held at shoulder
-    height for over a second."""
+    height for over a second. The one-armed ones fool the elevation band instead: an extended
+    arm held within −25..+50° of the horizontal (a pull holds it there only briefly before
+    pulling back; its held pose is the bent arm at the chest)."""
     person = SyntheticPerson()
     action = EverydayAction(kind, 6.0)  # type: ignore[arg-type]
+    one_arm = kind in ONE_ARM_KINDS
     inside = []
     for k in range(int(6.0 * 30)):
         body = person.body(action, k / 30, k / 30)
+        if one_arm:
+            flags = []
+            for shoulder, _, _, hand in ARM_JOINTS.values():
+                d = body.joint(hand) - body.joint(shoulder)
+                elevation = math.degrees(math.atan2(d[1], math.hypot(d[0], d[2])))
+                flags.append(-25.0 <= elevation <= 50.0 and math.hypot(d[0], d[2]) > 0.3)
+            inside.append(any(flags))
+            continue
         dys = [
             abs(body.joint(hand)[1] - body.joint(shoulder)[1])
             for shoulder, _, _, hand in ARM_JOINTS.values()
@@ -149,7 +161,8 @@ def test_everyday_actions_bring_a_hand_into_the_shoulder_band(kind: str) -> None
     for flag in inside:
         run = run + 1 if flag else 0
         longest = max(longest, run)
-    assert longest >= 45, f"{kind}: hand in band for only {longest} frames"
+    needed = 25 if kind == "pull" else 45
+    assert longest >= needed, f"{kind}: hand in band for only {longest} frames"
 
 
 def test_rendering_is_reproducible() -> None:

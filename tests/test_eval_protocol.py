@@ -30,7 +30,11 @@ def test_trial_set_is_seeded_direction_major_and_varied() -> None:
     heights = {s.shape.height_m for s in a}
     assert len(heights) == len(a)
     assert all(1.50 <= h <= 1.95 for h in heights)
-    assert all(abs(s.elevation_deg) <= 9.0 for s in a)
+    # Real-like elevations: real people point 7–38° up (levelled), median about 17°.
+    assert all(3.0 <= s.elevation_deg <= 40.0 for s in a)
+    assert 10.0 < np.median([s.elevation_deg for s in a]) < 24.0
+    floor = trial_specs(4, seed=3, variation=PoseVariation.floor())
+    assert all(-40.0 <= s.elevation_deg <= -30.0 for s in floor)
     assert all(abs(s.placement.z_m - 1.0) < 0.2 for s in a)
     # Lateral targets turn the body part of the way: W faces left of north, E right of it.
     west = [s.placement.facing_deg for s in a if s.direction == "W"]
@@ -65,7 +69,8 @@ def test_ideal_person_on_a_perfect_sensor_is_measured_exactly(direction: str) ->
     assert 1.0 <= paper.detection_s < 1.0 + 1.0 / FPS
     robust = score_trial(trial, preset_config("robust"))
     assert robust.detected
-    assert robust.error_deg < 0.01  # the One Euro filter still converging
+    # The start direction averages the hold's last 0.3 s, while the One Euro filter converges.
+    assert robust.error_deg < 0.03
     # The filter delays the band entry by at most one frame.
     assert -1e-9 <= robust.latency_s <= 1.0 / FPS + 1e-9
 
@@ -73,7 +78,7 @@ def test_ideal_person_on_a_perfect_sensor_is_measured_exactly(direction: str) ->
 def test_ideal_detection_follows_the_delivered_timestamps() -> None:
     """With sensor noise the paper preset (no filter) fires on the ideal frame unless joint
     bias and jitter move the hand across the band's edge a frame or two early or late."""
-    specs = trial_specs(3, seed=2)
+    specs = trial_specs(3, seed=2, variation=PoseVariation.paper_pose())
     latencies = [
         score_trial(render_trial(s), preset_config("paper")).latency_s * FPS for s in specs
     ]

@@ -18,7 +18,7 @@ def _text(renderable: object) -> str:
 
 def test_accuracy_and_compare_tables_show_every_row() -> None:
     rendered = prepare(1, seed=0)
-    summary, _ = run_accuracy(rendered, preset_config("paper"))
+    summary, _ = run_accuracy(rendered, preset_config("robust"))
     text = _text(accuracy_table(summary))
     for direction in ("N", "NW", "W", "SW", "SE", "E", "NE", "all"):
         assert f"│ {direction} " in text

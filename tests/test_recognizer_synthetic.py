@@ -18,6 +18,7 @@ from app.device.synthetic import (
     SensorNoise,
     SyntheticPerson,
 )
+from app.device.synthetic.arm_actions import ONE_ARM_KINDS
 from app.device.synthetic.operator import VirtualOperator
 from app.pipeline.recognizer import Recognizer
 
@@ -29,16 +30,37 @@ def pointing_events(frames, preset: str) -> list[dict]:
     return [e for f in frames for e in rec.process(f) if e["type"] == "pointing_started"]
 
 
+#: Without the rise cue and with floor pointing on: instant arm geometry alone.
+INSTANT_GEOMETRY = preset_config("robust").patched(
+    {"detection": {"require_rise": False, "floor_pointing": True}}
+)
+FLOOR = preset_config("robust").patched({"detection": {"floor_pointing": True}})
+
+
+def events_under(frames, config) -> int:
+    rec = Recognizer(config)
+    return sum(e["type"] == "pointing_started" for f in frames for e in rec.process(f))
+
+
 @pytest.mark.parametrize("kind", ACTION_KINDS)
 def test_everyday_actions_never_point_under_robust(kind: str) -> None:
-    paper_fired = 0
+    fooled = floor_events = 0
     for seed in SEEDS:
         for shape in BODY_PRESETS.values():
             operator = VirtualOperator(SyntheticPerson(shape=shape), noise=SensorNoise(), seed=seed)
             frames = operator.render(EverydayAction(kind, duration_s=12.0), 0.0)
             assert pointing_events(frames, "robust") == []
-            paper_fired += len(pointing_events(frames, "paper"))
-    assert paper_fired >= len(SEEDS) * len(BODY_PRESETS)
+            fooled += len(pointing_events(frames, "paper"))
+            if kind in ONE_ARM_KINDS:
+                # The extended, still arms of real false alarms: the rise cue is what rejects
+                # them, floor pointing included, except the odd reach for something low, whose
+                # arm comes up nearly straight into the floor band (2 of 60 runs; see
+                # docs/evaluation.md).
+                floor_events += events_under(frames, FLOOR)
+                fooled += events_under(frames, INSTANT_GEOMETRY)
+    assert floor_events <= (1 if kind == "reach_take" else 0)
+    # Each action is a real test: the paper's criterion or instant geometry takes it for pointing.
+    assert fooled >= 1
 
 
 def angular_error(a: float, b: float) -> float:

@@ -42,6 +42,11 @@ def _f(value: float | None, digits: int = 2) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
+def _fr(seconds: float | None) -> float | None:
+    """Seconds as frames; ``None`` stays ``None`` (nothing detected)."""
+    return None if seconds is None else seconds * FPS
+
+
 def _row(cells: Sequence[object]) -> str:
     return "| " + " | ".join(str(c) for c in cells) + " |"
 
@@ -66,7 +71,7 @@ def accuracy_markdown(robust: dict[str, Any], paper: dict[str, Any]) -> str:
                 _f(figures["std_error_deg"]),
                 _f(figures["mean_recognizer_error_deg"]),
                 _f(figures["mean_detection_s"], 3),
-                _f(figures["mean_latency_s"] * FPS),
+                _f(_fr(figures["mean_latency_s"])),
                 _f(p["mean_error_deg"]),
                 _f(p["mean_detection_s"], 3),
             ]
@@ -82,7 +87,7 @@ def accuracy_markdown(robust: dict[str, Any], paper: dict[str, Any]) -> str:
             _f(o["std_error_deg"]),
             _f(o["mean_recognizer_error_deg"]),
             f"**{_f(o['mean_detection_s'], 3)}**",
-            f"**{_f(o['mean_latency_s'] * FPS)}**",
+            f"**{_f(_fr(o['mean_latency_s']))}**",
             f"{_f(p['mean_error_deg'])} (sd {_f(p['std_error_deg'])})",
             _f(p["mean_detection_s"], 3),
         ]
@@ -117,7 +122,7 @@ def compare_markdown(runs: Sequence[dict[str, Any]]) -> str:
                 _f(o["std_error_deg"]),
                 _f(o["mean_recognizer_error_deg"]),
                 _f(o["mean_detection_s"], 3),
-                _f(o["mean_latency_s"] * FPS),
+                _f(_fr(o["mean_latency_s"])),
                 _f(o["max_detection_s"], 3),
             ]
         )
@@ -147,8 +152,8 @@ def diagnosis_markdown(rendered: Sequence[RenderedTrial], negative_files: Sequen
                 name,
                 _f(o["mean_error_deg"]),
                 _f(o["mean_detection_s"], 3),
-                _f(o["mean_latency_s"] * FPS),
-                _f(n["mean_latency_s"] * FPS),
+                _f(_fr(o["mean_latency_s"])),
+                _f(_fr(n["mean_latency_s"])),
                 _f(o["max_detection_s"], 3),
                 _variant_negatives(negative_files, patch),
             ]
