@@ -107,3 +107,55 @@ def test_plots_without_matplotlib_say_how_to_install_it(
     assert result.exit_code == 2
     assert "pip install 'pointbot[plots]'" in result.output
     assert not list(tmp_path.iterdir())
+
+
+def test_accuracy_reports_a_tilted_sensor_and_floor_targets() -> None:
+    data = _json(["eval", "accuracy", "--trials", "1", "--seed", "2", "--json"])
+    names = [s["name"] for s in data["scenarios"]]
+    assert len(names) == 3 and "tilted" in names[0] and "floor" in names[1]
+    tilted, floor = data["scenarios"][0], data["scenarios"][1]
+    assert tilted["sensor_pitch_deg"] == 15.0
+    for scenario in (tilted, floor):
+        overall = scenario["overall"]
+        assert overall["detected"] == overall["trials"] == 7
+        assert overall["mean_recognizer_error_deg"] < 4.0
+        assert overall["mean_latency_s"] <= 2 / 30
+    assert floor["elevation_deg"] == [-40.0, -30.0]
+    # Both error figures and the < 2° goal are reported.
+    assert {"error_below_goal", "recognizer_error_below_goal"} <= set(data["targets"])
+
+
+def test_real_reports_every_clip_negatives_and_the_tradeoff(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "plots"
+    result = runner.invoke(app, ["eval", "real", "--json", "--plots", str(out)])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert (out / "tradeoff.png").stat().st_size > 10_000
+    assert len(data["positives"]) == 3
+    for clip in data["positives"].values():
+        robust = clip["robust"]
+        assert robust["detected"] and robust["correct"]
+        assert robust["heading_error_deg"] <= 15.0
+        if "robust_minus_paper_frames" in clip:
+            assert clip["robust_minus_paper_frames"] <= 2
+    assert len(data["negatives"]) == 4
+    assert all(n["robust"]["events"] == 0 for n in data["negatives"].values())
+    rows = {row["label"]: row for row in data["tradeoff"]}
+    default = data["tradeoff"][0]
+    assert default["real_detected"] == 3 and default["synthetic_negative_events"] == 0
+    assert default["real_negative_events"] == 0
+    # The rise cue is what keeps the synthetic pushes, throws and shows out.
+    assert rows["rise cue off"]["synthetic_negative_events"] > 10
+    assert rows["paper (±0.13 m, 1 s)"]["real_detected"] == 1
+
+
+def test_real_takes_files_and_reports_bad_ones(tmp_path: Path) -> None:
+    from tests.conftest import NTU_POINTING_DIR
+
+    clip = NTU_POINTING_DIR / "S002C001P003R002A031.skeleton"
+    bad = tmp_path / "bad.skeleton"
+    bad.write_text("3\n1\n", encoding="utf-8")
+    result = runner.invoke(app, ["eval", "real", str(clip), "--negatives", str(bad)])
+    assert result.exit_code == 2
+    assert "bad.skeleton" in result.output
