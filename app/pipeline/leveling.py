@@ -162,11 +162,11 @@ class TiltEstimator:
             self._up = (self._sx / norm, self._sy / norm, self._sz / norm)
 
 
-def spine_of(rows: list[list[float]], states: list[int]) -> tuple[list[float], list[float]] | None:
-    """A body's (SpineBase, SpineShoulder) if both are really tracked, else ``None``."""
+def spine_of(joints: np.ndarray, states: list[int]) -> tuple[list[float], list[float]] | None:
+    """A body's camera-space (SpineBase, SpineShoulder) if both are really tracked."""
     if states[_SPINE_BASE] != TRACKED or states[_SPINE_SHOULDER] != TRACKED:
         return None
-    base, top = rows[_SPINE_BASE], rows[_SPINE_SHOULDER]
+    base, top = joints[_SPINE_BASE].tolist(), joints[_SPINE_SHOULDER].tolist()
     if math.isnan(base[0] + top[0]):
         return None
     return base, top

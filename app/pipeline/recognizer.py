@@ -38,8 +38,6 @@ from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
 from app.pipeline.skeleton import Body, Frame, Joint
 
 Event = dict[str, Any]
-#: Longer than any adult's shoulder→hand distance (m): bounds the contact check's height band.
-_LONGEST_ARM_M = 0.9
 _HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
     ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
     ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
@@ -239,7 +237,11 @@ class Recognizer:
         track.last_seen_t = t
         track.lost_reported = False
         track.joints, track.tracking = joints, body.tracking
-        track.rows, track.states = joints.tolist(), body.tracking.tolist()
+        # Levelled by the rotation in force (the tilt estimate moves slowly); _level_tracks
+        # redoes it in the rare frame where the rotation changes. Plausibility is rotation-free.
+        level = self._leveler.rotation
+        track.rows = (joints @ level.T).tolist() if level is not None else joints.tolist()
+        track.states = body.tracking.tolist()
         track.rejected = (
             implausibility(track.rows, count_tracked(track.states), config.body)
             if config.body.check_plausibility
@@ -248,19 +250,25 @@ class Recognizer:
 
     def _level_tracks(self, t: float, tracks: list[BodyTrack]) -> None:
         """Turns this frame's joints into the world's vertical frame (``sensor.level``)."""
+        leveler = self._leveler
         spines = []
         if self._config.sensor.level == "auto":
             spines = [
                 spine
                 for tr in tracks
-                if tr.rejected is None and (spine := spine_of(tr.rows, tr.states)) is not None
+                if tr.rejected is None
+                and tr.joints is not None
+                and (spine := spine_of(tr.joints, tr.states)) is not None
             ]
-        level = self._leveler.update(t, self._config.sensor, spines)
-        if level is None:
+        used = leveler.rotation
+        level = leveler.update(t, self._config.sensor, spines)
+        if level is used:
             return
         for tr in tracks:
             if tr.joints is not None:
-                tr.rows = (tr.joints @ level.T).tolist()
+                tr.rows = (
+                    (tr.joints @ level.T).tolist() if level is not None else tr.joints.tolist()
+                )
 
     def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
         return track.detector.update(
@@ -282,12 +290,11 @@ class Recognizer:
         if len(people) < 2:
             return {}
         # Only a hand near shoulder height can start a gesture; most frames have none.
-        band = _candidate_band_m(det)
         candidates = [
             (i, side, hand)
             for i, tr in enumerate(people)
             for side, hand, shoulder in _HAND_SHOULDER
-            if abs(tr.rows[hand][1] - tr.rows[shoulder][1]) <= band
+            if _may_point(tr.rows[hand], tr.rows[shoulder], det)
         ]
         if not candidates:
             return {}
@@ -359,12 +366,15 @@ class Recognizer:
             return
 
 
-def _candidate_band_m(det: DetectionConfig) -> float:
-    """Hand-minus-shoulder heights (m) within which a hand may start a gesture at all."""
+def _may_point(hand: list[float], shoulder: list[float], det: DetectionConfig) -> bool:
+    """Whether a hand is where a gesture could start (the criterion's band, widened)."""
+    dy = hand[1] - shoulder[1]
     if det.criterion == "height":
-        return det.tolerance_m
-    widest = max(abs(det.lowest_elevation_deg), abs(det.max_elevation_deg))
-    return _LONGEST_ARM_M * math.sin(math.radians(min(90.0, widest)))
+        return abs(dy) <= det.tolerance_m
+    reach = math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2])
+    elevation = math.degrees(math.atan2(dy, reach))
+    widen = det.release_hysteresis_deg
+    return det.lowest_elevation_deg - widen <= elevation <= det.max_elevation_deg + widen
 
 
 def _gesture_fields(gesture: Gesture) -> Event:
