@@ -56,7 +56,7 @@ DIRECTIONS: dict[str, float] = {
 FPS = 30.0
 #: The band rendered trials' own truth follows (scoring recomputes it per config's criterion):
 #: wide enough for every arm the trial variations produce, floor pointing included.
-ELEVATION_BAND = DetectionConfig(floor_pointing=True, max_elevation_deg=60.0)
+ELEVATION_BAND = DetectionConfig.model_validate({"floor_pointing": True, "max_elevation_deg": 60.0})
 
 Progress = Callable[[int], None]
 

@@ -121,3 +121,14 @@ def rotate(rotation: Rotation, v: tuple[float, float, float]) -> tuple[float, fl
         r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
         r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2],
     )
+
+
+def may_point(hand: list[float], shoulder: list[float], det: DetectionConfig) -> bool:
+    """Whether a hand is where a gesture could start (the criterion's band, widened)."""
+    dy = hand[1] - shoulder[1]
+    if det.criterion == "height":
+        return abs(dy) <= det.tolerance_m
+    reach = math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2])
+    elevation = math.degrees(math.atan2(dy, reach))
+    widen = det.release_hysteresis_deg
+    return det.lowest_elevation_deg - widen <= elevation <= det.max_elevation_deg + widen

@@ -146,7 +146,10 @@ class PointingDetector:
         vectors back into sensor space (for the events' 3D ray).
         """
         ray = config.detection.ray_method
-        self.readings = readings = {side: read_arm(rows, tracking, side, ray) for side in SIDES}
+        readings: dict[Side, ArmReading] = {
+            side: read_arm(rows, tracking, side, ray) for side in SIDES
+        }
+        self.readings = readings
         self._to_sensor = to_sensor
         for side in SIDES:
             reading = readings[side]
@@ -228,10 +231,11 @@ class PointingDetector:
             hold.vetoed_since = None
             hold.frames += 1
             hold.tracked_frames += reading.tracked
-            if t - hold.hold_since >= det.hold_s - _LATE_WINDOW_S:
+            held_s = t - hold.hold_since
+            if held_s >= det.hold_s - _LATE_WINDOW_S:
                 hold.late_x += direction[0]
                 hold.late_z += direction[1]
-            if t - hold.hold_since < det.hold_s - _TIME_EPSILON_S:
+            if held_s < det.hold_s - _TIME_EPSILON_S:
                 continue
             # Kinect flags joints inferred for a few frames now and then, which must neither break
             # nor delay the hold; an arm it only guessed at for most of the hold is not a gesture.

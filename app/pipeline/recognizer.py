@@ -24,13 +24,13 @@ gives the same events.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from app.config import DetectionConfig, PointbotConfig
+from app.config import PointbotConfig
+from app.pipeline.arm import may_point
 from app.pipeline.leveling import Leveler, TiltEstimator, spine_of
 from app.pipeline.one_euro import OneEuroFilter
 from app.pipeline.plausibility import count_tracked, implausibility
@@ -294,7 +294,7 @@ class Recognizer:
             (i, side, hand)
             for i, tr in enumerate(people)
             for side, hand, shoulder in _HAND_SHOULDER
-            if _may_point(tr.rows[hand], tr.rows[shoulder], det)
+            if may_point(tr.rows[hand], tr.rows[shoulder], det)
         ]
         if not candidates:
             return {}
@@ -364,17 +364,6 @@ class Recognizer:
             )
             events.append(_pointing_event(Transition("started", gesture), body.id, t))
             return
-
-
-def _may_point(hand: list[float], shoulder: list[float], det: DetectionConfig) -> bool:
-    """Whether a hand is where a gesture could start (the criterion's band, widened)."""
-    dy = hand[1] - shoulder[1]
-    if det.criterion == "height":
-        return abs(dy) <= det.tolerance_m
-    reach = math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2])
-    elevation = math.degrees(math.atan2(dy, reach))
-    widen = det.release_hysteresis_deg
-    return det.lowest_elevation_deg - widen <= elevation <= det.max_elevation_deg + widen
 
 
 def _gesture_fields(gesture: Gesture) -> Event:
