@@ -26,6 +26,7 @@ from pydantic import BaseModel, ValidationError
 from app.config import PointbotConfig
 from app.device.synthetic import ACTION_KINDS
 from app.runtime import Runtime, Snapshot, nest
+from app.scene.gui_pointing import add_criterion_controls, add_sensor_controls
 
 log = logging.getLogger("pointbot.scene")
 
@@ -172,6 +173,7 @@ class PointbotGui:
             _checkbox(gui, b, "detection.reject_contact", "Reject touching")
             _checkbox(gui, b, "detection.require_tracked_arm", "Tracked arm only")
             _slider(gui, b, "detection.min_tracked_share", "Tracked share", 0.05)
+            add_criterion_controls(gui, b)
             _checkbox(gui, b, "body.check_plausibility", "Reject noise skeletons")
             _slider(gui, b, "operator.lost_timeout_s", "Operator timeout (s)", 0.5, 0.0, 10.0)
         with gui.add_folder("Filter", expand_by_default=False):
@@ -194,8 +196,7 @@ class PointbotGui:
             self.pause.on_click(lambda _: self._set_paused(True))
             self.resume.on_click(lambda _: self._set_paused(False))
             self.reset.on_click(lambda _: runtime.reset_robot())
-        with gui.add_folder("Sensor", expand_by_default=False):
-            _slider(gui, b, "sensor.yaw_deg", "Yaw (°)", 5.0, -180.0, 180.0)
+        add_sensor_controls(gui, b)
         self._build_source_folder(gui)
         with gui.add_folder("Recording", expand_by_default=False):
             self.record = gui.add_button("Start recording", icon=viser.Icon.PLAYER_RECORD)
