@@ -414,3 +414,24 @@ def test_a_brief_symmetric_moment_only_delays() -> None:
 
     started = of_type(run(hold_sequence(make, 2.0), "robust"), "pointing_started")
     assert [e["t"] for e in started] == [pytest.approx(1.0)]
+
+
+def test_switching_arms_right_after_a_gesture_needs_no_fresh_rise() -> None:
+    # The right arm points (risen from hanging); at 2 s it drops and the left hand, held up bent
+    # as the speed hand, unfolds forward to point: a re-aim, not a push.
+    bent = {"left": ((0.0, -0.2, -0.15), (0.05, 0.05, -0.25))}
+
+    def make(t: float) -> Body:
+        if t < 0.3:
+            return skeleton(arms=bent)
+        if t < 2.0:
+            return skeleton(right=(0.0, 90.0), arms=bent)
+        return skeleton(left=(315.0, 90.0))
+
+    def unfold_only(t: float) -> Body:
+        return skeleton(arms=bent) if t < 2.0 else skeleton(left=(315.0, 90.0))
+
+    started = of_type(run(hold_sequence(make, 4.0), "robust"), "pointing_started")
+    assert [e["arm"] for e in started] == ["right", "left"]
+    # The same unfolding with no gesture before it is what a push looks like.
+    assert of_type(run(hold_sequence(unfold_only, 4.0), "robust"), "pointing_started") == []

@@ -120,6 +120,8 @@ class PointingDetector:
     _last_dy: float | None = None
     _last_t: float = 0.0
     _to_sensor: Rotation = None
+    _ended_t: float | None = None
+    """When this body's last gesture ended (the last frame the gesture saw)."""
 
     def hold_progress(self, t: float, hold_s: float) -> float:
         """How far (0..1) the most advanced hold is; 1 while pointing."""
@@ -170,6 +172,7 @@ class PointingDetector:
         gesture, self.gesture, self.phase = self.gesture, None, "idle"
         for hold in self.holds.values():
             hold.clear()
+        self._ended_t = self._last_t
         return Transition("ended", gesture, reason)
 
     @staticmethod
@@ -375,6 +378,11 @@ class PointingDetector:
         """Judged once per hold: did the arm swing up straight into its pose?"""
         if hold.rose is None:
             assert hold.hold_since is not None
+            if self._ended_t is not None and hold.hold_since - self._ended_t <= det.rise_window_s:
+                # Re-aiming right after a gesture (or switching arms, the speed hand becoming the
+                # pointing hand) needs no fresh rise from below.
+                hold.rose = True
+                return True
             straightness = rise_extension(
                 self.histories[side],
                 hold.hold_since,
