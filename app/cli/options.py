@@ -10,6 +10,7 @@ import typer
 from pydantic import ValidationError
 
 from app.config import PRESETS, PointbotConfig
+from app.validation import validation_message
 
 PresetOption = Annotated[
     str | None,
@@ -49,7 +50,7 @@ def build_config(
         for item in overrides or []:
             config = config.patched(_override(item))
     except ValidationError as error:
-        raise typer.BadParameter(_validation_message(error), param_hint="config") from None
+        raise typer.BadParameter(validation_message(error), param_hint="config") from None
     except (OSError, ValueError) as error:
         raise typer.BadParameter(str(error), param_hint="--config") from None
     return config
@@ -70,7 +71,3 @@ def _override(item: str) -> dict[str, Any]:
         node = node.setdefault(part, {})
     node[parts[-1]] = value
     return patch
-
-
-def _validation_message(error: ValidationError) -> str:
-    return "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in error.errors())

@@ -26,6 +26,7 @@ from pydantic import BaseModel, ValidationError
 from app.config import PointbotConfig
 from app.device.synthetic import ACTION_KINDS
 from app.runtime import Runtime, Snapshot, nest
+from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")
 
@@ -79,8 +80,8 @@ class ConfigBindings:
             try:
                 self.runtime.patch_config(nest(path, value), origin="gui")
             except ValidationError as error:
-                problem = "; ".join(e["msg"] for e in error.errors())
-                self.runtime.input_errors.count("config", f"{path}: {problem}")
+                problem = validation_message(error)
+                self.runtime.input_errors.count("config", problem)
                 handle.value = config_value(self.runtime.config, path)
                 event.client.add_notification(
                     title=f"{path} refused", body=problem, auto_close_seconds=5.0, color="red"

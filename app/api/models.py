@@ -1,0 +1,155 @@
+"""The API's response models: what OpenAPI at /docs documents for each route."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from app.pipeline.recognizer import BodyView
+from app.pipeline.skeleton import JOINT_NAMES
+
+
+class InputErrorsOut(BaseModel):
+    counts: dict[str, int] = Field(description="Rejected inputs by kind.")
+    total: int
+    last: str | None = Field(description="The last rejection's message.")
+
+
+class HealthOut(BaseModel):
+    status: Literal["ok", "degraded"] = Field(
+        description="degraded: the pipeline stopped, or the source is disconnected with an error."
+    )
+    source: str
+    source_status: Any = Field(description="What the source reports about itself.")
+    running: bool
+    uptime_s: float
+    frames: int
+    frame_rate_hz: float
+    recognizer_ms: float = Field(description="Mean (EMA) recognizer time per frame.")
+    recognizer_ms_max: float
+    loop_errors: int
+    last_loop_error: str | None
+    stream_restarts: int
+    input_errors: InputErrorsOut
+    last_event_id: int
+    event_subscribers: int
+    ws_dropped: int = Field(description="Events dropped for WebSocket clients too slow to read.")
+    ws_replies_dropped: int = Field(
+        description="Ingest replies dropped for /ws/frames producers that do not read them."
+    )
+    scene: dict[str, Any] | None = Field(description="The viser scene's render counters.")
+    viser_url: str | None
+
+
+class GestureOut(BaseModel):
+    body_id: str | None = None
+    arm: str
+    direction: list[float]
+    heading_deg: float
+    compass: str
+    speed: float
+    detection_s: float | None = None
+
+
+class BodyOut(BaseModel):
+    id: str
+    is_operator: bool
+    rejected: str | None = Field(description="Why the skeleton is not a plausible person.")
+    phase: str = Field(description="idle, holding or pointing")
+    hold_progress: float
+    stale: bool
+    shoulder_y: dict[str, float]
+    gesture: GestureOut | None
+    joints: dict[str, list[float] | None] = Field(
+        description="Filtered joints, Kinect v2 camera metres; null where not delivered."
+    )
+    tracking: dict[str, int]
+
+
+class RobotPoseOut(BaseModel):
+    x: float = Field(description="Map px, east.")
+    y: float = Field(description="Map px, north.")
+    heading_deg: float = Field(description="Clockwise from north.")
+    speed: float = Field(description="px/s")
+    radius: float
+
+
+class RobotOut(BaseModel):
+    """The simulated robot (``Simulation.state()``; further fields pass through)."""
+
+    model_config = ConfigDict(extra="allow")
+
+    t: float = Field(description="Simulated seconds since the run started.")
+    map: str
+    controller: str
+    robot: RobotPoseOut
+    command: dict[str, float] | None = Field(description="The heading and speed it follows.")
+    controller_state: dict[str, Any]
+    wall_hits: list[dict[str, Any]] = Field(description="The latest wall contacts.")
+    goal_reached: bool
+    metrics: dict[str, Any] = Field(description="The paper's Table 3 columns and more.")
+    paused: bool = False
+    trail: list[list[float]] = Field(default_factory=list, description="Map px points.")
+    map_info: dict[str, Any] | None = Field(
+        None, description="The hallway: walls, path, start, goal, corners, path length."
+    )
+
+
+class StateOut(BaseModel):
+    t: float | None
+    frame: int
+    operator_id: str | None
+    gesture: GestureOut | None
+    bodies: list[BodyOut]
+    robot: RobotOut | None
+
+
+class EventsOut(BaseModel):
+    events: list[dict[str, Any]]
+    last_id: int = Field(description="The newest event id; pass it as ?since= to page on.")
+    oldest_id: int | None = Field(description="The oldest id still in the bounded history.")
+
+
+class IngestOut(BaseModel):
+    accepted: int
+    t: float | None = Field(description="The last accepted frame's t.")
+
+
+class RecordingOut(BaseModel):
+    recording: bool
+    path: str | None
+    frames: int
+
+
+class RecordingFileOut(BaseModel):
+    name: str
+    bytes: int
+    modified: float
+
+
+class InfoOut(BaseModel):
+    name: str = "pointbot"
+    api_url: str | None
+    viser_url: str | None
+    source: str
+
+
+def body_out(view: BodyView) -> BodyOut:
+    """One recognizer body view as the API shows it (absent joints as null)."""
+    joints: dict[str, list[float] | None] = {}
+    for name, row in zip(JOINT_NAMES, view.joints.tolist(), strict=True):
+        joints[name] = row if all(math.isfinite(v) for v in row) else None
+    return BodyOut(
+        id=view.id,
+        is_operator=view.is_operator,
+        rejected=view.rejected,
+        phase=view.phase,
+        hold_progress=float(view.hold_progress),
+        stale=view.stale,
+        shoulder_y={k: float(v) for k, v in view.shoulder_y.items() if math.isfinite(v)},
+        gesture=GestureOut(**view.gesture) if view.gesture else None,
+        joints=joints,
+        tracking={n: int(s) for n, s in zip(JOINT_NAMES, view.tracking.tolist(), strict=True)},
+    )
