@@ -30,10 +30,11 @@ from fastapi import FastAPI
 
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
-from app.demo_source import DemoSource, demo_restart_hook
 from app.device.source import FrameSource, open_source
-from app.runtime import Runtime
-from app.sim_link import SimulationLink
+from app.live.demo import DemoSource, demo_restart_hook
+from app.live.recording import RecordingManager
+from app.live.robot_link import SimulationLink
+from app.live.runtime import Runtime
 
 log = logging.getLogger("pointbot.server")
 
@@ -84,7 +85,9 @@ def build_app(
         source = make_source(name, config, link, file=file, realtime=realtime)
     else:
         name = getattr(source, "name", type(source).__name__)
-    runtime = Runtime(config, source, link, source_name=name, recordings_dir=recordings_dir)
+    runtime = Runtime(
+        config, source, link, source_name=name, recordings=RecordingManager(recordings_dir)
+    )
     if isinstance(source, DemoSource):
         demo = source
         runtime.on_config(lambda new, _origin: demo.control("config", new))

@@ -9,9 +9,9 @@ from typing import Any
 
 from websockets.sync.client import connect
 
+from app.device.frame_format import frame_to_obj
 from app.device.synthetic import SyntheticPerson, VirtualOperator
 from app.device.synthetic.operator import RenderedGesture
-from app.frame_format import frame_to_obj
 from app.pipeline.skeleton import Frame
 
 #: Generous: a loaded CI machine may be slow, and a wait only ends early when the content is seen.

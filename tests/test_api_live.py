@@ -8,7 +8,7 @@ import httpx
 import pytest
 
 from app.config import PointbotConfig
-from app.frame_format import read_frames
+from app.device.frame_format import read_frames
 from app.server import start_server
 from tests.server_support import WAIT_S, EventSocket
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import app.bench.replay as replay
-from app.frame_format import read_frames
+from app.device.frame_format import read_frames
 
 
 def test_recording_is_tiled_into_one_strictly_increasing_stream(

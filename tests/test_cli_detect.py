@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from app.frame_format import encode_frame, encode_header
+from app.device.frame_format import encode_frame, encode_header
 from app.pipeline.skeleton import Frame
 from tests.poses import HEAD_Y, skeleton
 

@@ -12,10 +12,10 @@ import pytest
 from typer.testing import CliRunner
 
 from app.cli import app
+from app.device.frame_format import read_frames
 from app.device.ingest import IngestSource
 from app.device.ntu import read_ntu
 from app.device.synthetic.scenarios import make_scenario
-from app.frame_format import read_frames
 from tests.test_device_recording import assert_same_frames
 
 runner = CliRunner(env={"COLUMNS": "300", "NO_COLOR": "1", "TERM": "dumb"})

@@ -7,8 +7,8 @@ import threading
 
 import pytest
 
+from app.device.frame_format import FrameFormatError, encode_frame
 from app.device.ingest import IngestSource
-from app.frame_format import FrameFormatError, encode_frame
 from app.pipeline.skeleton import Frame, Joint
 
 

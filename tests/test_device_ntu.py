@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from app.device.frame_format import FrameFormatError
 from app.device.jitter import ma1_from_d2_lag1, measure_jitter
 from app.device.ntu import read_ntu
 from app.device.synthetic.sensor_model import MEASURED_JITTER_M, MEASURED_JITTER_SMOOTHING
-from app.frame_format import FrameFormatError
 from app.pipeline.skeleton import Joint
 
 #: (frames, bodies per frame) of each sample, counted from the files' own headers.

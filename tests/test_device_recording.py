@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from app.device.frame_format import FrameFormatError, read_frames
 from app.device.recorder import FrameRecorder
 from app.device.replay import ReplaySource
 from app.device.source import EndOfStream, iter_frames
 from app.device.synthetic import SensorNoise
 from app.device.synthetic.scenarios import make_scenario, write_scenario
-from app.frame_format import FrameFormatError, read_frames
 from app.pipeline.skeleton import Frame
 
 REPO = Path(__file__).resolve().parents[1]

@@ -11,7 +11,9 @@ import pytest
 
 from app.config import preset_config
 from app.device.azure_kinect import AZURE_JOINT_COUNT, AzureKinectSource, azure_body
+from app.device.frame_format import frame_from_obj
 from app.device.ingest import IngestSource
+from app.device.joint_sets import AZURE_KINECT_JOINTS
 from app.device.kinect2_bridge import body_obj, kinect2_frame_obj
 from app.device.replay import ReplaySource
 from app.device.source import (
@@ -22,8 +24,6 @@ from app.device.source import (
 )
 from app.device.synthetic.live import LiveSyntheticSource
 from app.device.synthetic.scenarios import ScenarioSource
-from app.frame_format import frame_from_obj
-from app.joint_sets import AZURE_KINECT_JOINTS
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import JOINT_NAMES, Joint
 from tests.test_device_recording import FakeClock

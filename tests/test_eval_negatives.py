@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from app.cli import app
+from app.device.frame_format import encode_frame, encode_header
 from app.device.synthetic import (
     EverydayAction,
     Placement,
@@ -17,7 +18,6 @@ from app.device.synthetic import (
     VirtualOperator,
 )
 from app.evaluation.negatives import evaluate_negatives, recording_seconds
-from app.frame_format import encode_frame, encode_header
 from app.pipeline.skeleton import Frame
 
 runner = CliRunner()

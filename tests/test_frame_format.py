@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.frame_format import (
+from app.device.frame_format import (
     FrameFormatError,
     Header,
     encode_frame,

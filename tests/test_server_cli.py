@@ -100,7 +100,7 @@ def test_serve_refuses_unknown_sources_and_replay_without_a_file(tmp_path):
 
 
 def test_serve_replays_a_recording(tmp_path):
-    from app.frame_format import encode_frame, encode_header
+    from app.device.frame_format import encode_frame, encode_header
     from tests.server_support import gesture
 
     path = tmp_path / "one.jsonl"

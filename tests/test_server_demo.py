@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from app.config import PointbotConfig
-from app.demo_source import DemoSource, demo_restart_hook
-from app.runtime import Runtime
-from app.sim_link import SimulationLink
+from app.live.demo import DemoSource, demo_restart_hook
+from app.live.robot_link import SimulationLink
+from app.live.runtime import Runtime
 
 
 def _demo(tmp_path) -> tuple[Runtime, DemoSource]:

@@ -10,8 +10,8 @@ from pydantic import ValidationError
 
 from app.config import PointbotConfig, preset_config
 from app.device.ingest import IngestSource
+from app.live.runtime import EventBus, Runtime, flatten, nest
 from app.pipeline.skeleton import Frame
-from app.runtime import EventBus, Runtime, flatten, nest
 from tests.server_support import WAIT_S, gesture
 
 
@@ -106,8 +106,8 @@ def test_dotted_paths():
 
 
 def test_a_finite_source_ending_is_not_an_error(tmp_path):
+    from app.device.frame_format import encode_frame, encode_header
     from app.device.replay import ReplaySource
-    from app.frame_format import encode_frame, encode_header
 
     path = tmp_path / "short.jsonl"
     frames = gesture(0.0).frames

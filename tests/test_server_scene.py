@@ -14,12 +14,12 @@ import viser
 
 from app.config import PointbotConfig, preset_config
 from app.device.ingest import IngestSource
+from app.live.robot_link import SimulationLink
+from app.live.runtime import Runtime
 from app.pipeline.skeleton import BONES, NUM_JOINTS, Body, Frame, Joint
-from app.runtime import Runtime
 from app.scene.bodies import MAX_BODIES, OPERATOR, PERSON, REJECTED, pointing_ray
 from app.scene.coords import camera_to_world, map_to_world
 from app.scene.view import SceneView
-from app.sim_link import SimulationLink
 from tests.server_support import gesture
 
 
@@ -205,7 +205,7 @@ def test_the_sensor_yaw_turns_the_room_and_the_people(viser_server, tmp_path):
 
 
 def test_scene_cost_measurement_draws_six_bodies():
-    from app.scene.cost import measure_scene_cost, synthetic_crowd
+    from app.bench.scene_cost import measure_scene_cost, synthetic_crowd
 
     crowd = synthetic_crowd(6, 40)
     assert len(crowd) == 40 and all(len(f.bodies) == 6 for f in crowd)

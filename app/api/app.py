@@ -1,4 +1,4 @@
-"""The app factory: FastAPI over the :class:`~app.runtime.Runtime`, one router per concern.
+"""The app factory: FastAPI over the :class:`~app.live.runtime.Runtime`, one router per concern.
 
 Every handler is a thin view: it reads the runtime's latest snapshot, its event bus or its config,
 or hands validated input to it. The runtime reaches handlers through the
@@ -16,7 +16,7 @@ from fastapi.staticfiles import StaticFiles
 from fastapi_offline import FastAPIOffline
 
 from app.api import config, events, frames, recordings, robot, status
-from app.runtime import Runtime
+from app.live.runtime import Runtime
 
 STATIC_DIR = Path(__file__).resolve().parent.parent.parent / "static"
 

@@ -13,7 +13,7 @@ from typing import Annotated, Any
 from fastapi import Depends, HTTPException, Request
 from starlette.requests import HTTPConnection
 
-from app.runtime import RobotLink, Runtime
+from app.live.runtime import RobotLink, Runtime
 
 
 def get_runtime(connection: HTTPConnection) -> Runtime:

@@ -19,7 +19,7 @@ from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisco
 from app.api.deps import RuntimeDep, read_limited, reject
 from app.api.events import WS_QUEUE
 from app.api.models import IngestOut
-from app.frame_format import (
+from app.device.frame_format import (
     MAX_LINE_BYTES,
     FrameFormatError,
     Header,
@@ -27,8 +27,8 @@ from app.frame_format import (
     is_header,
     parse_header,
 )
-from app.ingest_link import IngestError, submit_obj, supports_ingest
-from app.runtime import Runtime
+from app.live.ingest import IngestError, submit_obj, supports_ingest
+from app.live.runtime import Runtime
 
 #: The largest request body ``POST /api/frames`` accepts (a batch of frames as a JSON array or
 #: JSON Lines); one frame is at most ``MAX_LINE_BYTES``.

@@ -32,8 +32,8 @@ from typing import Any
 import numpy as np
 
 from app.config import PointbotConfig
+from app.device.frame_format import encode_frame
 from app.device.synthetic import SensorNoise, SyntheticPerson, VirtualOperator
-from app.frame_format import encode_frame
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
 

@@ -3,7 +3,7 @@
 A long-running server must not grow with its run time: every history (events, trails, filter
 state, per-body tracks) has to be bounded. The check runs the pipeline as the server composes
 it: the virtual operator's synthetic frames (issue 4's hallway operator, who points the robot
-down the hallway again and again) → :class:`~app.runtime.Runtime` (recognizer, event bus,
+down the hallway again and again) → :class:`~app.live.runtime.Runtime` (recognizer, event bus,
 snapshots) → the robot simulation, faster than real time. Where the runtime is not available it
 falls back to recognizer → simulation directly and says so in ``"pipeline"``.
 
@@ -76,8 +76,8 @@ class _Pipeline:
         self.trials = 0
         self.events = 0
         try:
-            from app.runtime import Runtime
-            from app.sim_link import SimulationLink
+            from app.live.robot_link import SimulationLink
+            from app.live.runtime import Runtime
 
             self.link = SimulationLink(config, load_map())
             self.runtime: Any = Runtime(

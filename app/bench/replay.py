@@ -1,22 +1,23 @@
-"""Replay throughput: a 10-minute 30 Hz recording through ``pointbot detect``, parsing included.
+"""Replay throughput: a 10-minute 30 Hz recording through ``pointbot detect``'s engine.
 
 The recording is written once to a temporary JSON Lines file (one synthetic person with sensor
-noise, pointing now and then), then replayed by the real ``detect`` command function with its
-stdout and stderr sent to a null sink, so the figure includes reading and parsing the file,
-the recognizer and encoding every event as JSON, as a user running ``pointbot detect`` gets.
+noise, pointing now and then), then replayed by :func:`app.recognize.write_events` (what
+``pointbot detect`` runs) with its output sent to a null sink, so the figure includes reading and
+parsing the file, the recognizer and encoding every event as JSON, as a user of ``detect`` gets.
 """
 
 from __future__ import annotations
 
-import contextlib
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 from app.bench.recognizer import synthetic_stream
-from app.frame_format import encode_frame, encode_header, read_frames
+from app.config import PointbotConfig
+from app.device.frame_format import encode_frame, encode_header, read_frames
 from app.pipeline.skeleton import Frame
+from app.recognize import write_events
 
 
 class _NullWriter:
@@ -60,13 +61,10 @@ def write_recording(path: Path, seconds: float, bodies: int = 1, seed: int = 0) 
 
 def replay_through_detect(path: Path) -> float:
     """Seconds ``pointbot detect FILE`` takes (output discarded)."""
-    from app.cli.detect import detect
-
     sink = _NullWriter()
-    with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):  # type: ignore[type-var]
-        start = time.perf_counter()
-        detect([path])
-        return time.perf_counter() - start
+    start = time.perf_counter()
+    write_events(path, PointbotConfig(), sink)  # type: ignore[arg-type]  # a text sink
+    return time.perf_counter() - start
 
 
 def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:

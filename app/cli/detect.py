@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -12,9 +11,9 @@ from rich.console import Console
 from rich.table import Table
 
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
-from app.device.recordings import RecordingFormat, read_recording
-from app.frame_format import FrameFormatError
-from app.pipeline.recognizer import Recognizer
+from app.device.frame_format import FrameFormatError
+from app.device.recordings import RecordingFormat
+from app.recognize import write_events
 
 
 def register(app: typer.Typer) -> None:
@@ -45,34 +44,25 @@ def detect(
     out = sys.stdout
     failed = False
     for path in files:
-        recognizer = Recognizer(config)
-        frames = pointing = 0
-        first_t = last_t = None
-        bodies: set[str] = set()
         try:
-            for frame in read_recording(
-                path, fmt, on_warning=lambda m: err.print(f"warning: {m}", soft_wrap=True)
-            ):
-                frames += 1
-                first_t = frame.t if first_t is None else first_t
-                last_t = frame.t
-                bodies.update(b.id for b in frame.bodies)
-                for event in recognizer.process(frame):
-                    pointing += event["type"] == "pointing_started"
-                    out.write(json.dumps({**event, "source": path.name}) + "\n")
+            result = write_events(
+                path,
+                config,
+                out,
+                fmt,
+                on_warning=lambda m: err.print(f"warning: {m}", soft_wrap=True),
+            )
         except (FrameFormatError, OSError, ValueError) as error:
             err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
             failed = True
             continue
-        seconds = (last_t - first_t) if first_t is not None and last_t is not None else 0.0
-        per_minute = pointing / seconds * 60.0 if seconds > 0 else 0.0
         summary.add_row(
-            path.name,
-            str(frames),
-            f"{seconds:.1f}",
-            str(len(bodies)),
-            str(pointing),
-            f"{per_minute:.2f}",
+            result.name,
+            str(result.frames),
+            f"{result.seconds:.1f}",
+            str(len(result.bodies)),
+            str(result.pointing),
+            f"{result.per_minute:.2f}",
         )
     out.flush()
     err.print(summary)

@@ -23,10 +23,10 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
+from app.device.frame_format import FrameFormatError, encode_frame
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
 from app.device.source import EndOfStream, open_source_spec, parse_source_spec
-from app.frame_format import FrameFormatError, encode_frame
 from app.pipeline.skeleton import Frame
 
 err = Console(stderr=True, soft_wrap=True)

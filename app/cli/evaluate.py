@@ -15,11 +15,11 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from app.config import PRESETS
+from app.device.frame_format import FrameFormatError
 from app.device.recordings import RecordingFormat
 from app.evaluation.negatives import evaluate_negatives
 from app.evaluation.report import accuracy_table, compare_table, negatives_table, target_lines
 from app.evaluation.runs import RAY_METHODS, accuracy_config, compare_configs, prepare, run_accuracy
-from app.frame_format import FrameFormatError
 
 eval_app = typer.Typer(
     name="eval",

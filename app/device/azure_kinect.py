@@ -8,7 +8,7 @@ source's status while the server keeps running.
 
 The conversion (:func:`azure_body`) is separate and pure: the SDK's 32 joints in millimetres in
 its depth camera's axes (X right, Y down, Z forward) become pointbot's 25 Kinect v2 joints in
-metres (X left, Y up, Z forward), through :mod:`app.joint_sets`; confidence levels (none, low,
+metres (X left, Y up, Z forward), through :mod:`.joint_sets`; confidence levels (none, low,
 medium, high) become tracking states (not tracked, inferred, tracked).
 """
 
@@ -22,13 +22,13 @@ from typing import Any
 
 import numpy as np
 
-from app.device.source import Clock, RateMeter, SourceStatus
-from app.joint_sets import (
+from app.device.joint_sets import (
     AZURE_KINECT_JOINTS,
     azure_confidence_to_tracking,
     target_index,
     to_kinect_v2_space,
 )
+from app.device.source import Clock, RateMeter, SourceStatus
 from app.pipeline.skeleton import NUM_JOINTS, Body, Frame
 
 AZURE_JOINT_COUNT = len(AZURE_KINECT_JOINTS)

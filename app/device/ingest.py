@@ -2,8 +2,8 @@
 
 The server's ``POST /api/frames`` and ``WS /ws/frames`` hand what they receive to
 :meth:`IngestSource.submit_text` / :meth:`IngestSource.submit_obj`. Those calls validate with the
-frame codec (:mod:`app.frame_format`), never block, and never let one bad frame affect the
-others: an invalid frame raises :class:`~app.frame_format.FrameFormatError` (or is reported in
+frame codec (:mod:`app.device.frame_format`), never block, and never let one bad frame affect the
+others: an invalid frame raises :class:`~.frame_format.FrameFormatError` (or is reported in
 the :class:`IngestReport` of a multi-line body) and is counted. The queue is bounded; under
 overload the *oldest* frame is dropped (a pointing recognizer wants the newest pose) and counted.
 
@@ -20,8 +20,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.device.source import Clock, RateMeter, SourceStatus
-from app.frame_format import (
+from app.device.frame_format import (
     FrameFormatError,
     Header,
     decode_json,
@@ -29,6 +28,7 @@ from app.frame_format import (
     is_header,
     parse_header,
 )
+from app.device.source import Clock, RateMeter, SourceStatus
 from app.pipeline.skeleton import Frame
 
 #: At most this many error messages are kept in an :class:`IngestReport`.

@@ -7,7 +7,7 @@ colorY orientationW orientationX orientationY orientationZ trackingState``. Posi
 already Kinect v2 camera-space metres, so only the 3D position and the tracking state are kept.
 The files have no timestamps: frame ``i`` is at ``i / 30`` s.
 
-Errors are :class:`~app.frame_format.FrameFormatError` naming the file, the line and the problem.
+Errors are :class:`~.frame_format.FrameFormatError` naming the file, the line and the problem.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.frame_format import FrameFormatError
+from app.device.frame_format import FrameFormatError
 from app.pipeline.skeleton import NUM_JOINTS, Body, Frame
 
 NTU_FPS = 30.0

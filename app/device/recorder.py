@@ -2,7 +2,7 @@
 
 Every frame is written as one complete line and flushed to the operating system at once, so a
 crash or ``kill -9`` of pointbot loses at most the frame being written; the reader skips a cut-off
-last line with a warning (:func:`app.frame_format.iter_frames`). ``fsync_interval_s`` also forces
+last line with a warning (:func:`.frame_format.iter_frames`). ``fsync_interval_s`` also forces
 the data to disk that often, against power loss (0: after every frame; None: never).
 """
 
@@ -14,7 +14,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO
 
-from app.frame_format import Header, encode_frame, encode_header
+from app.device.frame_format import Header, encode_frame, encode_header
 from app.pipeline.skeleton import Frame
 
 

@@ -10,8 +10,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Literal
 
+from app.device.frame_format import read_frames
 from app.device.ntu import read_ntu
-from app.frame_format import read_frames
 from app.pipeline.skeleton import Frame
 
 RecordingFormat = Literal["auto", "jsonl", "ntu"]

@@ -25,7 +25,7 @@ from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
 from app.device.synthetic import ACTION_KINDS
-from app.runtime import Runtime, Snapshot, nest
+from app.live.runtime import Runtime, Snapshot, nest
 from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")

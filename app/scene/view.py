@@ -15,7 +15,7 @@ from typing import Any
 
 import viser
 
-from app.runtime import Runtime, Snapshot
+from app.live.runtime import Runtime, Snapshot
 from app.scene.bodies import BodiesLayer
 from app.scene.gui import PointbotGui
 from app.scene.hallway import HallwayLayer

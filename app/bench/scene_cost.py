@@ -1,7 +1,7 @@
 """What one frame costs the server: the pipeline step and the scene update, for N bodies.
 
 For ``pointbot bench``: :func:`measure_scene_cost` runs frames of ``bodies`` synthetic people
-(each pointing now and then) through a real :class:`~app.runtime.Runtime` and a real
+(each pointing now and then) through a real :class:`~app.live.runtime.Runtime` and a real
 :class:`~app.scene.view.SceneView` on a real viser server, timing the two halves separately; a
 frame must fit in the source's frame period (33 ms at 30 Hz) with room to spare, or the view
 would fall behind. Browsers are not connected: their cost is theirs, and viser sends each
@@ -19,9 +19,9 @@ import numpy as np
 from app.config import PointbotConfig
 from app.device.ingest import IngestSource
 from app.device.synthetic import Placement, SensorNoise, SyntheticPerson, VirtualOperator
+from app.live.robot_link import SimulationLink
+from app.live.runtime import Runtime
 from app.pipeline.skeleton import Frame
-from app.runtime import Runtime
-from app.sim_link import SimulationLink
 
 
 def synthetic_crowd(bodies: int, frames: int, fps: float = 30.0, seed: int = 0) -> list[Frame]:

@@ -19,119 +19,34 @@ import logging
 import math
 import threading
 import time
-from collections import Counter, deque
-from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from collections import deque
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from app.config import PRESETS, PointbotConfig
 from app.device.source import EndOfStream, FrameSource
-from app.pipeline.recognizer import Event, Recognizer, RecognizerState
+from app.live.bus import EventBus
+from app.live.protocols import FrameSink, RobotLink
+from app.live.recording import RecordingManager
+from app.live.stats import InputErrors, Stats
+from app.pipeline.recognizer import Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
 
+__all__ = [
+    "EventBus",
+    "FrameSink",
+    "InputErrors",
+    "RobotLink",
+    "Runtime",
+    "Snapshot",
+    "Stats",
+    "flatten",
+    "nest",
+]
+
 log = logging.getLogger("pointbot.runtime")
-
-#: Events kept for ``GET /api/events``; older ones are dropped (the ids keep increasing).
-EVENT_HISTORY = 2000
-
-
-class RobotLink(Protocol):
-    """What the loop needs of the simulated robot (adapted from issue 4 in ``app.sim_link``)."""
-
-    def handle(self, events: list[Event], frame: Frame) -> list[Event]:
-        """Takes the recognizer's events of one frame, advances to ``frame.t``; robot events."""
-        ...
-
-    def state(self) -> dict[str, Any]: ...
-
-    @property
-    def map_json(self) -> dict[str, Any] | None:
-        """The map the robot drives in, for drawing (walls, path, start, goal)."""
-        ...
-
-    def reset(self) -> list[Event]: ...
-
-    def set_config(self, config: PointbotConfig) -> None: ...
-
-    @property
-    def paused(self) -> bool: ...
-
-    @paused.setter
-    def paused(self, value: bool) -> None: ...
-
-
-# --------------------------------------------------------------------------------------------
-# Event bus
-
-
-Subscriber = Callable[[dict[str, Any]], None]
-
-
-class EventBus:
-    """A bounded, thread-safe event history with increasing ids, plus push subscribers.
-
-    Subscribers are called on the publishing thread and must not block (the WebSocket handler
-    hands each event to its event loop with ``call_soon_threadsafe``).
-    """
-
-    def __init__(self, history: int = EVENT_HISTORY) -> None:
-        self._lock = threading.Lock()
-        self._history: deque[dict[str, Any]] = deque(maxlen=history)
-        self._next_id = 1
-        self._subscribers: list[Subscriber] = []
-        self.counts: Counter[str] = Counter()
-
-    def publish(self, event: Event) -> dict[str, Any]:
-        """Stamps an id and the wall time on a copy of ``event``, stores it, pushes it."""
-        with self._lock:
-            record = {"id": self._next_id, "wall_time": time.time(), **event}
-            self._next_id += 1
-            self._history.append(record)
-            self.counts[str(event.get("type"))] += 1
-            subscribers = tuple(self._subscribers)
-        for subscriber in subscribers:
-            try:
-                subscriber(record)
-            except Exception:  # a broken view must not break the pipeline
-                log.exception("event subscriber failed")
-        return record
-
-    def since(self, after_id: int = 0, limit: int = 100) -> list[dict[str, Any]]:
-        """Events with ``id > after_id``, oldest first, at most ``limit``."""
-        with self._lock:
-            return [e for e in self._history if e["id"] > after_id][:limit]
-
-    def latest(self, limit: int) -> list[dict[str, Any]]:
-        with self._lock:
-            return list(self._history)[-limit:] if limit > 0 else []
-
-    @property
-    def last_id(self) -> int:
-        with self._lock:
-            return self._next_id - 1
-
-    @property
-    def oldest_id(self) -> int | None:
-        with self._lock:
-            return self._history[0]["id"] if self._history else None
-
-    def subscribe(self, subscriber: Subscriber) -> Callable[[], None]:
-        """Adds a push subscriber; returns the function that removes it."""
-        with self._lock:
-            self._subscribers.append(subscriber)
-
-        def unsubscribe() -> None:
-            with self._lock:
-                if subscriber in self._subscribers:
-                    self._subscribers.remove(subscriber)
-
-        return unsubscribe
-
-    @property
-    def subscriber_count(self) -> int:
-        with self._lock:
-            return len(self._subscribers)
 
 
 # --------------------------------------------------------------------------------------------
@@ -148,67 +63,6 @@ class Snapshot:
     recognizer: RecognizerState
     robot: dict[str, Any] | None
     config: PointbotConfig
-
-
-@dataclass(slots=True)
-class Stats:
-    """Counters and rates for ``/api/health`` and the status panel (loop thread writes)."""
-
-    started_wall: float = field(default_factory=time.time)
-    frames: int = 0
-    frame_rate_hz: float = 0.0
-    recognizer_ms: float = 0.0
-    recognizer_ms_max: float = 0.0
-    loop_errors: int = 0
-    last_loop_error: str | None = None
-    restarts: int = 0
-    finished: bool = False
-    """A finite source (a replay without looping) delivered its last frame."""
-    """Times the stream's t went backwards (a replay looping) and the recognizer was reset."""
-    _last_arrival: float | None = None
-    _arrivals: deque[float] = field(default_factory=lambda: deque(maxlen=31))
-    """Wall times of the last frames: the rate over them (a mean of instantaneous rates would
-    overstate a bursty stream)."""
-
-    def frame_arrived(self, recognizer_s: float) -> None:
-        now = time.perf_counter()
-        self._arrivals.append(now)
-        if len(self._arrivals) >= 2:
-            span = self._arrivals[-1] - self._arrivals[0]
-            self.frame_rate_hz = (len(self._arrivals) - 1) / span if span > 0 else 0.0
-        self._last_arrival = now
-        ms = recognizer_s * 1000.0
-        self.recognizer_ms = ms if self.frames == 0 else 0.9 * self.recognizer_ms + 0.1 * ms
-        self.recognizer_ms_max = max(self.recognizer_ms_max, ms)
-        self.frames += 1
-
-    def stalled(self, after_s: float = 1.0) -> None:
-        """Decays the frame rate to 0 when no frame came for a while (so the GUI shows it)."""
-        if self._last_arrival is not None and time.perf_counter() - self._last_arrival > after_s:
-            self.frame_rate_hz = 0.0
-
-
-class InputErrors:
-    """Counts rejected input by kind ("frame_format", "json", "too_large", "config") with the
-    last message, for ``/api/health``; thread-safe."""
-
-    def __init__(self) -> None:
-        self._lock = threading.Lock()
-        self.counts: Counter[str] = Counter()
-        self.last: str | None = None
-
-    def count(self, kind: str, message: str) -> None:
-        with self._lock:
-            self.counts[kind] += 1
-            self.last = f"{kind}: {message}"[:500]
-
-    def as_dict(self) -> dict[str, Any]:
-        with self._lock:
-            return {
-                "counts": dict(self.counts),
-                "total": sum(self.counts.values()),
-                "last": self.last,
-            }
 
 
 # --------------------------------------------------------------------------------------------
@@ -230,8 +84,12 @@ class Runtime:
         *,
         source_name: str = "custom",
         bus: EventBus | None = None,
+        recordings: RecordingManager | None = None,
         recordings_dir: str | Path = "recordings",
+        sinks: Sequence[FrameSink] = (),
     ) -> None:
+        """``recordings`` (default: one over ``recordings_dir``) and every one of ``sinks``
+        get each processed frame; a sink that fails is stopped and counted, the loop goes on."""
         self.source = source
         self.source_name = source_name
         self.robot = robot
@@ -255,11 +113,8 @@ class Runtime:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._last_t = -math.inf
-        self.recorder: Any = None
-        """An object with ``write(frame)`` the loop feeds every frame to (the recordings)."""
-        from app.recording_link import RecordingManager
-
-        self.recordings = RecordingManager(self, recordings_dir)
+        self.recordings = recordings or RecordingManager(recordings_dir)
+        self._sinks: tuple[FrameSink, ...] = (self.recordings, *sinks)
 
     # ---- lifecycle -------------------------------------------------------------------------
 
@@ -416,14 +271,14 @@ class Runtime:
                 self._loop_error(error)
                 notices = []
             published += [self.bus.publish(e) for e in notices]
-        if self.recorder is not None:
+        for sink in self._sinks:
             try:
-                self.recorder.write(frame)
+                sink.write(frame)
             except Exception as error:  # a full disk must not stop the pipeline
                 log.exception("recording failed")
                 self.input_errors.count("recording", str(error))
                 with contextlib.suppress(Exception):
-                    self.recorder.stop()
+                    sink.stop()
         snapshot = self._publish_snapshot(frame)
         for hook in self._frame_hooks:
             hook(snapshot)

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from app.joint_sets import (
+from app.device.joint_sets import (
     JOINT_SETS,
     NATIVE_UNITS,
     azure_confidence_to_tracking,

@@ -1,6 +1,6 @@
 """Recording what the pipeline sees, started and stopped from the API or the GUI.
 
-The loop thread writes every frame it processes through issue 3's durable
+The loop thread writes every frame it processes through the durable
 :class:`~app.device.recorder.FrameRecorder` (one flushed JSONL line per frame), so a recording
 replays exactly what the recognizer saw, whatever the source.
 """
@@ -22,13 +22,11 @@ _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,80}$")
 class RecordingManager:
     """Owns the recordings directory and the one active recorder, if any."""
 
-    def __init__(self, runtime: Any, directory: str | Path = "recordings") -> None:
-        self.runtime = runtime
+    def __init__(self, directory: str | Path = "recordings") -> None:
         self.directory = Path(directory)
         self._lock = threading.Lock()
         self._recorder: _Recorder | None = None
         self.skipped = 0
-        runtime.recorder = self
 
     def start(self, name: str | None = None) -> dict[str, Any]:
         """Starts a new recording (stopping a running one); raises ValueError on a bad name."""

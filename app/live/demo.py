@@ -1,9 +1,9 @@
 """The live demo's synthetic source: a virtual operator guides the robot, or you steer by hand.
 
-This is the server's adapter over issue 3's synthetic humans and issue 4's
+This is the server's adapter over the synthetic humans of :mod:`app.device.synthetic` and the
 :class:`~app.robot_sim.operator.HallwayOperator`: in ``auto`` mode the operator watches the
 simulated robot and points at the hallway's next corner (its skeleton frames go through the real
-recognizer); the GUI's source controls switch to ``manual`` mode, where issue 3's
+recognizer); the GUI's source controls switch to ``manual`` mode, where the
 :class:`~app.device.synthetic.live.LiveSyntheticSource` person performs what the controls say:
 one gesture, or pointing held while the heading, arm and speed-hand sliders move the arms live,
 or an everyday action that is not pointing. Passers-by walk through the view (the recognizer
@@ -78,7 +78,7 @@ class DemoSource(PulledSource):
         self._rng = np.random.default_rng(seed)
         self._guide: HallwayOperator | None = None
         self._guide_sim_t = -math.inf
-        # The manual person: issue 3's live source, stepped by this one (its noise off: the
+        # The manual person: the live synthetic source, stepped by this one (its noise off: the
         # sensor model here applies to every body, with a level instead of on/off).
         self._manual = LiveSyntheticSource(fps=fps, noise=False, seed=seed, realtime=False)
         self._manual.start()

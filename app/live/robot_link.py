@@ -1,4 +1,4 @@
-"""Adapts issue 4's :class:`~app.robot_sim.simulation.Simulation` to the runtime's ``RobotLink``.
+"""Adapts the :class:`~app.robot_sim.simulation.Simulation` to the runtime's ``RobotLink``.
 
 The simulation is stepped by the frames' clock: each frame advances it by the time since the
 previous frame (capped, so a paused stream or a replay jump does not teleport the robot), after

@@ -1,15 +1,15 @@
-"""How the API hands frames to a source that accepts them (issue 3's ``IngestSource``).
+"""How the API hands frames to a source that accepts them (an ``IngestSource``).
 
 A source accepts ingest when it has ``submit_obj(obj, where)``, which validates with the frame
-codec and raises :class:`~app.frame_format.FrameFormatError` (naming where and what) for a bad
-frame, counting it itself; the API counts it too, in ``/api/health``.
+codec and raises :class:`~app.device.frame_format.FrameFormatError` (naming where and what) for
+a bad frame, counting it itself; the API counts it too, in ``/api/health``.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from app.frame_format import FrameFormatError, Header
+from app.device.frame_format import FrameFormatError, Header
 
 IngestError = FrameFormatError
 
