@@ -16,7 +16,7 @@ from app.device.frame_format import read_frames
 from app.device.ingest import IngestSource
 from app.device.ntu import read_ntu
 from app.device.synthetic.scenarios import make_scenario
-from tests.test_device_recording import assert_same_frames
+from tests.device.test_recording import assert_same_frames
 
 runner = CliRunner(env={"COLUMNS": "300", "NO_COLOR": "1", "TERM": "dumb"})
 

@@ -16,7 +16,7 @@ import pytest
 
 from tests.server_support import WAIT_S
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def _serve(*args: str, cwd: Path) -> subprocess.Popen[str]:

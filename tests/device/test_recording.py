@@ -21,7 +21,7 @@ from app.device.synthetic import SensorNoise
 from app.device.synthetic.scenarios import make_scenario, write_scenario
 from app.pipeline.skeleton import Frame
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 class FakeClock:

@@ -26,7 +26,7 @@ from app.device.synthetic.live import LiveSyntheticSource
 from app.device.synthetic.scenarios import ScenarioSource
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import JOINT_NAMES, Joint
-from tests.test_device_recording import FakeClock
+from tests.device.test_recording import FakeClock
 
 
 def test_factory_opens_every_source_by_name(tmp_path: Path) -> None:
@@ -259,7 +259,7 @@ def test_kinect2_bridge_script_explains_a_missing_sdk() -> None:
     import sys
 
     pytest.importorskip("websockets")
-    repo = Path(__file__).resolve().parents[1]
+    repo = Path(__file__).resolve().parents[2]
     try:
         import pykinect2  # type: ignore[import-not-found]  # noqa: F401
 
