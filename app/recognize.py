@@ -20,7 +20,8 @@ from typing import TextIO
 
 from app.config import PointbotConfig
 from app.device.recordings import RecordingFormat, read_recording
-from app.pipeline.recognizer import Event, Recognizer
+from app.pipeline.events import PointingStarted, RecognizerEvent
+from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
 
 
@@ -29,7 +30,7 @@ def recognize_recording(
     config: PointbotConfig | None = None,
     fmt: RecordingFormat = "auto",
     on_warning: Callable[[str], None] | None = None,
-) -> Iterator[tuple[Frame, list[Event]]]:
+) -> Iterator[tuple[Frame, list[RecognizerEvent]]]:
     """Every frame of a recording (.jsonl or NTU .skeleton) with the events it caused.
 
     Raises :class:`~app.device.frame_format.FrameFormatError` (what and where) on a bad file.
@@ -76,6 +77,6 @@ def write_events(
         summary.last_t = frame.t
         summary.bodies.update(b.id for b in frame.bodies)
         for event in events:
-            summary.pointing += event["type"] == "pointing_started"
-            out.write(json.dumps({**event, "source": path.name}) + "\n")
+            summary.pointing += isinstance(event, PointingStarted)
+            out.write(json.dumps({**event.to_json(), "source": path.name}) + "\n")
     return summary

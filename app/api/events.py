@@ -15,14 +15,17 @@ from fastapi import APIRouter, FastAPI, Query, WebSocket
 
 from app.api.deps import RuntimeDep
 from app.api.models import EventsOut
+from app.live.bus import EventRecord
+from app.pipeline.events import event_json_schema
 
 #: Events a slow WebSocket client may fall behind before events to it are dropped (and counted).
 WS_QUEUE = 1000
 
 router = APIRouter(tags=["events"])
 
-_SHUTDOWN: Any = {"id": -1, "type": "shutdown"}
-_GONE: Any = {"id": -2, "type": "client_gone"}
+# Markers a handler's queue may hold besides events (compared by identity).
+_SHUTDOWN: Any = object()
+_GONE: Any = object()
 
 
 @router.get("/api/events", response_model=EventsOut)
@@ -33,10 +36,16 @@ def events(
 ) -> EventsOut:
     """The bounded event history, oldest first; ids increase by one per event."""
     return EventsOut(
-        events=runtime.bus.since(since, limit),
+        events=[record.to_json() for record in runtime.bus.since(since, limit)],
         last_id=runtime.bus.last_id,
         oldest_id=runtime.bus.oldest_id,
     )
+
+
+@router.get("/api/schema/events")
+def events_schema() -> dict[str, Any]:
+    """The JSON Schema of one event (a union tagged by ``type``), as the API sends them."""
+    return event_json_schema()
 
 
 @router.websocket("/ws/events")
@@ -45,9 +54,9 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
     await socket.accept()
     state = socket.app.state
     loop = asyncio.get_running_loop()
-    queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue(WS_QUEUE)
+    queue: asyncio.Queue[EventRecord] = asyncio.Queue(WS_QUEUE)
 
-    def push(record: dict[str, Any]) -> None:
+    def push(record: EventRecord) -> None:
         def put() -> None:
             try:
                 queue.put_nowait(record)
@@ -75,8 +84,8 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
     try:
         if since is not None:
             for record in runtime.bus.since(since, 100_000):
-                await socket.send_text(json.dumps(record))
-                sent = record["id"]
+                await socket.send_text(json.dumps(record.to_json()))
+                sent = record.id
         while True:
             record = await queue.get()
             if record is _GONE:
@@ -84,10 +93,10 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
             if record is _SHUTDOWN:
                 await socket.close(1001)
                 break
-            if record["id"] <= sent:
+            if record.id <= sent:
                 continue
-            await socket.send_text(json.dumps(record))
-            sent = record["id"]
+            await socket.send_text(json.dumps(record.to_json()))
+            sent = record.id
     except Exception:  # the client went away mid-send: nothing left to do for it
         pass
     finally:

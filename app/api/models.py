@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from dataclasses import dataclass
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
 from app.pipeline.recognizer import BodyView
 from app.pipeline.skeleton import JOINT_NAMES
+from app.robot_sim.state import RobotState
 
 
 class InputErrorsOut(BaseModel):
@@ -68,33 +71,17 @@ class BodyOut(BaseModel):
     tracking: dict[str, int]
 
 
-class RobotPoseOut(BaseModel):
-    x: float = Field(description="Map px, east.")
-    y: float = Field(description="Map px, north.")
-    heading_deg: float = Field(description="Clockwise from north.")
-    speed: float = Field(description="px/s")
-    radius: float
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RobotOut(RobotState):
+    """The simulated robot's state, and the map it drives in."""
 
+    map_info: dict[str, Any] | None = None
+    """The hallway: walls, path, start, goal, corners, path length."""
 
-class RobotOut(BaseModel):
-    """The simulated robot (``Simulation.state()``; further fields pass through)."""
-
-    model_config = ConfigDict(extra="allow")
-
-    t: float = Field(description="Simulated seconds since the run started.")
-    map: str
-    controller: str
-    robot: RobotPoseOut
-    command: dict[str, float] | None = Field(description="The heading and speed it follows.")
-    controller_state: dict[str, Any]
-    wall_hits: list[dict[str, Any]] = Field(description="The latest wall contacts.")
-    goal_reached: bool
-    metrics: dict[str, Any] = Field(description="The paper's Table 3 columns and more.")
-    paused: bool = False
-    trail: list[list[float]] = Field(default_factory=list, description="Map px points.")
-    map_info: dict[str, Any] | None = Field(
-        None, description="The hallway: walls, path, start, goal, corners, path length."
-    )
+    @classmethod
+    def of(cls, state: RobotState, map_info: dict[str, Any] | None) -> RobotOut:
+        fields = {f.name: getattr(state, f.name) for f in dataclasses.fields(state)}
+        return cls(**fields, map_info=map_info)
 
 
 class StateOut(BaseModel):
@@ -103,11 +90,13 @@ class StateOut(BaseModel):
     operator_id: str | None
     gesture: GestureOut | None
     bodies: list[BodyOut]
-    robot: RobotOut | None
+    robot: RobotState | None
 
 
 class EventsOut(BaseModel):
-    events: list[dict[str, Any]]
+    events: list[dict[str, Any]] = Field(
+        description="Events as JSON (see GET /api/schema/events), each with id and wall_time."
+    )
     last_id: int = Field(description="The newest event id; pass it as ?since= to page on.")
     oldest_id: int | None = Field(description="The oldest id still in the bounded history.")
 
@@ -149,7 +138,7 @@ def body_out(view: BodyView) -> BodyOut:
         hold_progress=float(view.hold_progress),
         stale=view.stale,
         shoulder_y={k: float(v) for k, v in view.shoulder_y.items() if math.isfinite(v)},
-        gesture=GestureOut(**view.gesture) if view.gesture else None,
+        gesture=GestureOut(**view.gesture.to_json()) if view.gesture else None,
         joints=joints,
         tracking={n: int(s) for n, s in zip(JOINT_NAMES, view.tracking.tolist(), strict=True)},
     )

@@ -8,22 +8,23 @@ from fastapi import APIRouter, Query
 
 from app.api.deps import RobotDep, RuntimeDep
 from app.api.models import RobotOut
+from app.robot_sim.state import RobotState
 
 router = APIRouter(tags=["robot"])
 
 
 @router.get("/api/robot", response_model=RobotOut)
-def robot(runtime: RuntimeDep, link: RobotDep) -> dict[str, Any]:
+def robot(runtime: RuntimeDep, link: RobotDep) -> RobotOut:
     """The robot: pose, command, controller state, trail, wall hits, the run's metrics."""
     snap = runtime.snapshot
     state = snap.robot if snap.robot is not None else link.state()
-    return {**state, "map_info": link.map_json}
+    return RobotOut.of(state, link.map_json)
 
 
-@router.post("/api/robot/reset", response_model=RobotOut)
-def robot_reset(runtime: RuntimeDep, _link: RobotDep) -> dict[str, Any]:
+@router.post("/api/robot/reset", response_model=RobotState)
+def robot_reset(runtime: RuntimeDep, link: RobotDep) -> RobotState:
     """Back to the start with fresh metrics."""
-    return runtime.reset_robot() or {}
+    return runtime.reset_robot() or link.state()
 
 
 @router.post("/api/robot/pause")

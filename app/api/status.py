@@ -78,7 +78,7 @@ def state(runtime: RuntimeDep) -> StateOut:
         t=snap.t,
         frame=runtime.stats.frames,
         operator_id=rec.operator_id,
-        gesture=GestureOut(**rec.gesture) if rec.gesture else None,
+        gesture=GestureOut(**rec.gesture.to_json()) if rec.gesture else None,
         bodies=[body_out(b) for b in rec.bodies],
-        robot=snap.robot,  # type: ignore[arg-type]  # validated into RobotOut
+        robot=snap.robot,
     )

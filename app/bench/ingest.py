@@ -34,6 +34,7 @@ import numpy as np
 from app.config import PointbotConfig
 from app.device.frame_format import encode_frame
 from app.device.synthetic import SensorNoise, SyntheticPerson, VirtualOperator
+from app.pipeline.events import PointingStarted, RobotPaused
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
 
@@ -69,7 +70,7 @@ def detection_frames(frames: list[Frame], config: PointbotConfig) -> set[int]:
     return {
         i
         for i, frame in enumerate(frames)
-        if any(e["type"] == "pointing_started" for e in recognizer.process(frame))
+        if any(isinstance(e, PointingStarted) for e in recognizer.process(frame))
     }
 
 
@@ -187,7 +188,7 @@ def bench_ingest_latency(
             client = _run_client(server.ws_url, gestures, rate_hz, seed)
             # The server's /ws/events handler notices a closed client only when it next sends;
             # one last event lets it finish cleanly instead of being cancelled at shutdown.
-            server.runtime.bus.publish({"type": "bench_done", "t": None})
+            server.runtime.bus.publish(RobotPaused(t=None))
             time.sleep(0.05)
             input_errors = server.runtime.input_errors.as_dict()
         finally:

@@ -13,6 +13,7 @@ import time
 from typing import Any
 
 from app.config import PointbotConfig, RobotConfig
+from app.pipeline.events import Waiting
 from app.robot_sim.experiment import run_experiment
 from app.robot_sim.geometry import vector_heading
 from app.robot_sim.map import load_map
@@ -37,7 +38,7 @@ def _step_cost_us(controller: str) -> float:
         if controller == "open-loop" and steps % 60 == 0:
             sim.command(90.0 if (steps // 60) % 2 == 0 else 270.0, 3.0)
         for notice in sim.step(1.0 / 30.0):
-            if notice["type"] == "waiting" and leg + 1 < len(headings):
+            if isinstance(notice, Waiting) and leg + 1 < len(headings):
                 leg += 1
                 sim.command(headings[leg], 3.0)
         steps += 1

@@ -13,6 +13,7 @@ from typing import Any
 
 from app.config import PRESETS, PointbotConfig, preset_config
 from app.device.recordings import RecordingFormat, read_recording
+from app.pipeline.events import PointingStarted
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
 
@@ -31,7 +32,7 @@ def pointing_events(frames: Sequence[Frame], config: PointbotConfig) -> list[dic
     recognizer = Recognizer(config)
     events = []
     for frame in frames:
-        events += [e for e in recognizer.process(frame) if e["type"] == "pointing_started"]
+        events += [e for e in recognizer.process(frame) if isinstance(e, PointingStarted)]
     return events
 
 

@@ -142,22 +142,20 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
     spec, truth = trial.spec, trial.truth
     for frame in trial.frames:
         for event in recognizer.process(frame):
-            if event["type"] != "pointing_started" or event["t"] < truth.t_start:
+            if event.type != "pointing_started" or event.t < truth.t_start:
                 continue
             ideal_t = ideal_detection_t(trial, config.detection.hold_s)
             return TrialResult(
                 direction=spec.direction,
                 index=spec.index,
                 detected=True,
-                error_deg=heading_difference_deg(event["heading_deg"], truth.intended_heading_deg),
-                recognizer_error_deg=heading_difference_deg(
-                    event["heading_deg"], truth.heading_deg
-                ),
-                detection_s=event["t"] - truth.t_band_enter,
-                recognizer_detection_s=float(event["detection_s"]),
-                latency_s=event["t"] - ideal_t,
-                arm=event["arm"],
-                arm_correct=event["arm"] == truth.arm,
+                error_deg=heading_difference_deg(event.heading_deg, truth.intended_heading_deg),
+                recognizer_error_deg=heading_difference_deg(event.heading_deg, truth.heading_deg),
+                detection_s=event.t - truth.t_band_enter,
+                recognizer_detection_s=float(event.detection_s),
+                latency_s=event.t - ideal_t,
+                arm=event.arm,
+                arm_correct=event.arm == truth.arm,
             )
     return TrialResult(direction=spec.direction, index=spec.index, detected=False)
 

@@ -262,7 +262,7 @@ def demo_restart_hook(runtime: Any, source: DemoSource, after_s: float = 6.0) ->
 
     def hook(snapshot: Any) -> None:
         robot = snapshot.robot
-        if source.mode != "auto" or robot is None or not robot.get("goal_reached"):
+        if source.mode != "auto" or robot is None or not robot.goal_reached:
             reached_at[0] = None
             return
         if reached_at[0] is None:

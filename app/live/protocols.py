@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any, Protocol
 
 from app.config import PointbotConfig
-from app.pipeline.recognizer import Event
+from app.pipeline.events import Event
 from app.pipeline.skeleton import Frame
+from app.robot_sim.state import RobotState
 
 
 class FrameSink(Protocol):
@@ -21,11 +23,11 @@ class RobotLink(Protocol):
     """What the loop needs of the simulated robot (the simulation adapter is
     :class:`~app.live.robot_link.SimulationLink`)."""
 
-    def handle(self, events: list[Event], frame: Frame) -> list[Event]:
+    def handle(self, events: Sequence[Event], frame: Frame) -> list[Event]:
         """Takes the recognizer's events of one frame, advances to ``frame.t``; robot events."""
         ...
 
-    def state(self) -> dict[str, Any]: ...
+    def state(self) -> RobotState: ...
 
     @property
     def map_json(self) -> dict[str, Any] | None:

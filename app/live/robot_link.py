@@ -8,14 +8,17 @@ the recognizer's events of that frame were applied. Its notices (``wall_hit``, `
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Sequence
 from typing import Any
 
 from app.config import PointbotConfig
-from app.pipeline.recognizer import Event
+from app.pipeline.events import Event, RobotReset
 from app.pipeline.skeleton import Frame
 from app.robot_sim.map import HallwayMap, load_map
 from app.robot_sim.simulation import Simulation
+from app.robot_sim.state import RobotState
 
 #: The longest step one frame may advance the robot (s).
 MAX_STEP_S = 0.2
@@ -29,7 +32,12 @@ class SimulationLink:
         self.sim = Simulation(self.map, config)
         self._last_t: float | None = None
         self._paused = False
-        self.map_json = self.map.to_json()
+        self._map_json = self.map.to_json()
+
+    @property
+    def map_json(self) -> dict[str, Any]:
+        """The hallway for drawing: walls, path, start, goal, corners, path length."""
+        return self._map_json
 
     @property
     def paused(self) -> bool:
@@ -42,7 +50,7 @@ class SimulationLink:
     def set_config(self, config: PointbotConfig) -> None:
         self.sim.set_config(config)
 
-    def handle(self, events: list[Event], frame: Frame) -> list[Event]:
+    def handle(self, events: Sequence[Event], frame: Frame) -> list[Event]:
         dt = 0.0 if self._last_t is None else frame.t - self._last_t
         self._last_t = frame.t
         if not math.isfinite(dt) or dt < 0:
@@ -53,13 +61,11 @@ class SimulationLink:
             self.sim.apply_events(events)
             return []
         notices = self.sim.step(dt, events)
-        return [{**n, "t": frame.t, "sim_t": n.get("t")} for n in notices]
+        return [dataclasses.replace(n, t=frame.t, sim_t=n.t) for n in notices]
 
     def reset(self) -> list[Event]:
         self.sim.reset()
-        return [{"type": "robot_reset", "t": self._last_t}]
+        return [RobotReset(t=self._last_t)]
 
-    def state(self) -> dict[str, Any]:
-        state = self.sim.state(trail=True)
-        state["paused"] = self._paused
-        return state
+    def state(self) -> RobotState:
+        return self.sim.state(trail=True, paused=self._paused)

@@ -27,15 +27,18 @@ from typing import Any
 
 from app.config import PRESETS, PointbotConfig
 from app.device.source import EndOfStream, FrameSource
-from app.live.bus import EventBus
+from app.live.bus import EventBus, EventRecord
 from app.live.protocols import FrameSink, RobotLink
 from app.live.recording import RecordingManager
 from app.live.stats import InputErrors, Stats
+from app.pipeline.events import ConfigChanged, RobotPaused, RobotResumed
 from app.pipeline.recognizer import Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
+from app.robot_sim.state import RobotState
 
 __all__ = [
     "EventBus",
+    "EventRecord",
     "FrameSink",
     "InputErrors",
     "RobotLink",
@@ -61,7 +64,7 @@ class Snapshot:
     t: float | None
     frame: Frame | None
     recognizer: RecognizerState
-    robot: dict[str, Any] | None
+    robot: RobotState | None
     config: PointbotConfig
 
 
@@ -172,9 +175,7 @@ class Runtime:
             self._config = new
             self._pending_config = new
             listeners = tuple(self._config_listeners)
-        self.bus.publish(
-            {"type": "config_changed", "t": self._snapshot.t, "origin": origin, "patch": patch}
-        )
+        self.bus.publish(ConfigChanged(t=self._snapshot.t, origin=origin, patch=patch))
         for listener in listeners:
             try:
                 listener(new, origin)
@@ -200,7 +201,7 @@ class Runtime:
         """``hook(snapshot)`` runs on the loop thread after every frame (the virtual operator)."""
         self._frame_hooks.append(hook)
 
-    def reset_robot(self) -> dict[str, Any] | None:
+    def reset_robot(self) -> RobotState | None:
         """Resets the robot now, from any thread, and returns its new state."""
         if self.robot is None:
             return None
@@ -228,9 +229,8 @@ class Runtime:
             assert self.robot is not None
             if self.robot.paused != paused:
                 self.robot.paused = paused
-                self.bus.publish(
-                    {"type": "robot_paused" if paused else "robot_resumed", "t": self._snapshot.t}
-                )
+                kind = RobotPaused if paused else RobotResumed
+                self.bus.publish(kind(t=self._snapshot.t))
 
         if self.running:
             self.call_in_loop(apply)
@@ -252,7 +252,7 @@ class Runtime:
 
     # ---- the loop ----------------------------------------------------------------------------
 
-    def process_frame(self, frame: Frame) -> list[dict[str, Any]]:
+    def process_frame(self, frame: Frame) -> list[EventRecord]:
         """One pipeline step; the loop calls it, benchmarks and tests may call it directly."""
         self._apply_pending()
         if frame.t <= self._last_t:

@@ -6,14 +6,13 @@ plausible body that completes a pointing gesture steers, and keeps steering unti
 of view for ``operator.lost_timeout_s``. Other bodies are tracked and shown but their gestures
 emit nothing, so a passer-by cannot take the robot over.
 
-Events are JSON-ready dicts::
+Events are the frozen dataclasses of :mod:`app.pipeline.events` (``PointingStarted``,
+``PointingUpdated``, ``PointingEnded``, ``OperatorChanged``, ``TrackingLost``); ``to_json()`` gives
+the wire form::
 
     {"type": "pointing_started", "t": 3.2, "body_id": "1", "arm": "right",
      "direction": [0.0, -1.0], "heading_deg": 0.0, "compass": "N", "speed": 2.5,
      "detection_s": 1.0}
-
-with ``type`` one of :data:`EVENT_TYPES`; ``pointing_ended`` adds ``reason`` and ``duration_s``,
-``operator_changed`` has ``previous``, ``tracking_lost`` has ``reason``.
 
 The recognizer is pure: no clock, no I/O; time is the frames' ``t``. Replaying the same frames
 gives the same events.
@@ -22,17 +21,25 @@ gives the same events.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
 from app.config import PointbotConfig
+from app.pipeline.events import (
+    OperatorChanged,
+    PointingEnded,
+    PointingGesture,
+    PointingStarted,
+    PointingUpdated,
+    RecognizerEvent,
+    TrackingLost,
+)
 from app.pipeline.one_euro import OneEuroFilter
 from app.pipeline.plausibility import count_tracked, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
 from app.pipeline.skeleton import Body, Frame, Joint
 
-Event = dict[str, Any]
+Event = RecognizerEvent
 _HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
     ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
     ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
@@ -44,6 +51,7 @@ EVENT_TYPES: tuple[str, ...] = (
     "operator_changed",
     "tracking_lost",
 )
+"""The ``type`` of every event the recognizer emits."""
 
 
 @dataclass(slots=True)
@@ -78,7 +86,7 @@ class BodyView:
     phase: str
     hold_progress: float
     shoulder_y: dict[str, float]
-    gesture: Event | None
+    gesture: PointingGesture | None
     stale: bool
     """True when this body was not in the latest frame (kept during the lost timeout)."""
 
@@ -88,8 +96,8 @@ class RecognizerState:
     t: float | None
     operator_id: str | None
     bodies: tuple[BodyView, ...]
-    gesture: Event | None
-    """The operator's live gesture, in event form, or ``None``."""
+    gesture: PointingGesture | None
+    """The operator's live gesture (with its ``body_id``), or ``None``."""
 
 
 class Recognizer:
@@ -172,7 +180,7 @@ class Recognizer:
                     ),
                     shoulder_y={s: r.shoulder_y for s, r in detector.readings.items()},
                     gesture=(
-                        _gesture_fields(detector.gesture) if detector.gesture is not None else None
+                        _gesture_view(detector.gesture) if detector.gesture is not None else None
                     ),
                     stale=track.last_seen_t != self._t,
                 )
@@ -183,11 +191,7 @@ class Recognizer:
             t=self._t,
             operator_id=self._operator,
             bodies=tuple(views),
-            gesture=(
-                {"body_id": self._operator, **_gesture_fields(gesture)}
-                if gesture is not None
-                else None
-            ),
+            gesture=(_gesture_view(gesture, self._operator) if gesture is not None else None),
         )
 
     def _observe(self, track: BodyTrack, body: Body, t: float) -> None:
@@ -271,21 +275,12 @@ class Recognizer:
                 if is_operator:
                     if ended is not None:
                         events.append(_pointing_event(ended, track.id, t))
-                    events.append(
-                        {
-                            "type": "tracking_lost",
-                            "t": t,
-                            "body_id": track.id,
-                            "reason": "body_lost",
-                        }
-                    )
+                    events.append(TrackingLost(t=t, body_id=track.id, reason="body_lost"))
             if unseen > max(timeout, grace):
                 del self._tracks[track.id]
                 if is_operator:
                     self._operator = None
-                    events.append(
-                        {"type": "operator_changed", "t": t, "body_id": None, "previous": track.id}
-                    )
+                    events.append(OperatorChanged(t=t, body_id=None, previous=track.id))
 
     def _elect(self, t: float, frame: Frame, events: list[Event]) -> None:
         """Without an operator, the first body in the frame with a live valid gesture takes over."""
@@ -295,31 +290,57 @@ class Recognizer:
             if gesture is None or track.rejected is not None:
                 continue
             previous, self._operator = self._operator, body.id
-            events.append(
-                {"type": "operator_changed", "t": t, "body_id": body.id, "previous": previous}
-            )
+            events.append(OperatorChanged(t=t, body_id=body.id, previous=previous))
             events.append(_pointing_event(Transition("started", gesture), body.id, t))
             return
 
 
-def _gesture_fields(gesture: Gesture) -> Event:
-    return {
-        "arm": gesture.arm,
-        "direction": [gesture.direction[0], gesture.direction[1]],
-        "heading_deg": gesture.heading_deg,
-        "compass": gesture.compass,
-        "speed": gesture.speed,
-        "detection_s": gesture.detection_s,
-    }
+def _gesture_view(gesture: Gesture, body_id: str | None = None) -> PointingGesture:
+    return PointingGesture(
+        body_id=body_id,
+        arm=gesture.arm,
+        direction=(gesture.direction[0], gesture.direction[1]),
+        heading_deg=gesture.heading_deg,
+        compass=gesture.compass,
+        speed=gesture.speed,
+        detection_s=gesture.detection_s,
+    )
 
 
 def _pointing_event(transition: Transition, body_id: str, t: float) -> Event:
-    event: Event = {"type": f"pointing_{transition.kind}", "t": t, "body_id": body_id}
-    event.update(_gesture_fields(transition.gesture))
+    g = transition.gesture
+    direction = (g.direction[0], g.direction[1])
     if transition.kind == "ended":
-        event["reason"] = transition.reason
-        event["duration_s"] = t - transition.gesture.started_t
-    return event
+        return PointingEnded(
+            t=t,
+            body_id=body_id,
+            arm=g.arm,
+            direction=direction,
+            heading_deg=g.heading_deg,
+            compass=g.compass,
+            speed=g.speed,
+            detection_s=g.detection_s,
+            reason=transition.reason,
+            duration_s=t - g.started_t,
+        )
+    kind = PointingStarted if transition.kind == "started" else PointingUpdated
+    return kind(
+        t=t,
+        body_id=body_id,
+        arm=g.arm,
+        direction=direction,
+        heading_deg=g.heading_deg,
+        compass=g.compass,
+        speed=g.speed,
+        detection_s=g.detection_s,
+    )
 
 
-__all__ = ["EVENT_TYPES", "BodyView", "Event", "Recognizer", "RecognizerState", "Side"]
+__all__ = [
+    "EVENT_TYPES",
+    "BodyView",
+    "Event",
+    "Recognizer",
+    "RecognizerState",
+    "Side",
+]

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal, Protocol
+from typing import Literal, Protocol
 
 import numpy as np
 
@@ -29,6 +29,7 @@ from app.config import RobotConfig
 from app.robot_sim.geometry import angle_diff, heading_vector, vector_heading
 from app.robot_sim.kinematics import Pose, turn_toward
 from app.robot_sim.sensing import Opening, RangeSensor
+from app.robot_sim.state import ControllerState, RobotCommand
 
 ControllerName = Literal["open-loop", "feedback"]
 FeedbackMode = Literal["idle", "waiting", "turning", "driving"]
@@ -75,8 +76,8 @@ class Controller(Protocol):
     def reset(self) -> None:
         """Forgets everything, as at the start of a run."""
 
-    def state(self) -> dict[str, Any]:
-        """A JSON-able snapshot for views."""
+    def state(self) -> ControllerState:
+        """A snapshot for views."""
 
 
 class OpenLoopController:
@@ -99,14 +100,12 @@ class OpenLoopController:
     def reset(self) -> None:
         self._command = None
 
-    def state(self) -> dict[str, Any]:
+    def state(self) -> ControllerState:
         cmd = self._command
-        return {
-            "mode": "idle" if cmd is None else "driving",
-            "command": None
-            if cmd is None
-            else {"heading_deg": cmd.heading_deg, "speed": cmd.speed},
-        }
+        return ControllerState(
+            mode="idle" if cmd is None else "driving",
+            command=command_view(cmd),
+        )
 
 
 class FeedbackController:
@@ -330,18 +329,27 @@ class FeedbackController:
             speed = max(0.0, min(speed, (free - cfg.min_gap) / dt))
         return Drive(heading, speed)
 
-    def state(self) -> dict[str, Any]:
+    def state(self) -> ControllerState:
         cmd = self._desired
-        return {
-            "mode": self._mode,
-            "command": None
-            if cmd is None
-            else {"heading_deg": cmd.heading_deg, "speed": cmd.speed},
-            "axis_deg": self._axis,
-            "corridor_width": self._width,
-            "junction": None if self._junction is None else self._junction.tolist(),
-            "openings": [o.heading_deg for o in self._last_openings],
-        }
+        junction = None
+        if self._junction is not None:
+            jx, jy = self._junction.tolist()
+            junction = (jx, jy)
+        return ControllerState(
+            mode=self._mode,
+            command=command_view(cmd),
+            axis_deg=self._axis,
+            corridor_width=self._width,
+            junction=junction,
+            openings=tuple(o.heading_deg for o in self._last_openings),
+        )
+
+
+def command_view(command: Command | None) -> RobotCommand | None:
+    """A command as the robot state shows it."""
+    if command is None:
+        return None
+    return RobotCommand(heading_deg=command.heading_deg, speed=command.speed)
 
 
 def make_controller(name: ControllerName, config: RobotConfig, sensor: RangeSensor) -> Controller:

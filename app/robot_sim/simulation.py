@@ -5,7 +5,7 @@ Usage (the server's live loop, or :mod:`~app.robot_sim.experiment`)::
     sim = Simulation(load_map("hallway"), config.robot)   # a RobotConfig or a PointbotConfig
     sim.apply_events(recognizer.process(frame))            # pointing events -> commands
     notices = sim.step(dt)                                 # advance the clock by dt seconds
-    snapshot = sim.state()                                 # JSON-able: pose, trail, metrics
+    snapshot = sim.state()                                 # RobotState: pose, trail, metrics
     sim.command(90.0, 2.5); sim.stop(); sim.reset()        # direct control, e.g. from REST
     sim.set_config(new_robot_config)                       # live slider changes
 
@@ -22,26 +22,38 @@ the wall"). A command that only presses the robot on against the wall it touched
 again without counting a new hit; the next hit counts once the robot has moved free
 (:data:`REHIT_DISTANCE`). Reaching the goal ends the run: later steps do nothing.
 
-``step`` returns notices (JSON-able dicts) of what happened in the step: ``wall_hit`` (with the
-robot's centre and the touched point), ``goal_reached``, ``waiting`` (the feedback controller
-stopped at a junction and wants a gesture).
+``step`` returns notices (the typed events of :mod:`app.pipeline.events`) of what happened in
+the step: ``WallHit`` (with the robot's centre and the touched point), ``GoalReached``,
+``Waiting`` (the feedback controller stopped at a junction and wants a gesture). Events may come
+typed or as their wire JSON (a mapping with ``type``), as a client would send them.
 """
 
 from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from app.config import PointbotConfig, RobotConfig
-from app.robot_sim.controllers import Command, Controller, ControllerName, make_controller
+from app.pipeline.events import Event, GoalReached, Waiting, WallHit, WireModel
+from app.robot_sim.controllers import (
+    Command,
+    Controller,
+    ControllerName,
+    command_view,
+    make_controller,
+)
 from app.robot_sim.kinematics import Pose, move
 from app.robot_sim.map import HallwayMap
 from app.robot_sim.sensing import RangeSensor
+from app.robot_sim.state import RobotPose, RobotState, RunMetrics
 
-Notice = dict[str, Any]
+Notice = WallHit | GoalReached | Waiting
+Incoming = Event | Mapping[str, Any]
+"""A typed event, or its wire JSON."""
 
 #: The trail records a point whenever the robot has moved this far (px) since the last one.
 TRAIL_SPACING = 0.25
@@ -123,9 +135,9 @@ class Simulation:
         self._command = None
         self.controller.set_command(None)
 
-    def apply_event(self, event: dict[str, Any]) -> None:
+    def apply_event(self, event: Incoming) -> None:
         """Feeds one recognizer event (see the module docstring for what each type does)."""
-        kind = event.get("type") if isinstance(event, dict) else None
+        kind = event.get("type") if isinstance(event, (Mapping, WireModel)) else None
         if kind == "pointing_updated" and not self._config.follow_updates:
             return
         if kind in ("pointing_started", "pointing_updated"):
@@ -142,7 +154,7 @@ class Simulation:
         elif kind != "pointing_ended":
             self.ignored_events += 1
 
-    def apply_events(self, events: list[dict[str, Any]]) -> None:
+    def apply_events(self, events: Sequence[Incoming]) -> None:
         for event in events:
             self.apply_event(event)
 
@@ -152,7 +164,7 @@ class Simulation:
     def done(self) -> bool:
         return self.goal_reached
 
-    def step(self, dt: float, events: list[dict[str, Any]] | None = None) -> list[Notice]:
+    def step(self, dt: float, events: Sequence[Incoming] | None = None) -> list[Notice]:
         """Applies ``events``, then advances the clock by ``dt`` seconds."""
         if not (math.isfinite(dt) and dt >= 0):
             raise ValueError(f"dt must be a finite number >= 0, got {dt}")
@@ -189,12 +201,9 @@ class Simulation:
         else:
             self._in_contact = True
             self.wall_hits += 1
-            hit = {
-                "type": "wall_hit",
-                "t": self.t,
-                "center": result.contact.center.tolist(),
-                "point": result.contact.point.tolist(),
-            }
+            cx, cy = result.contact.center.tolist()
+            px, py = result.contact.point.tolist()
+            hit = WallHit(t=self.t, center=(cx, cy), point=(px, py))
             self.hits.append(hit)
             notices.append(hit)
             self.stop()
@@ -202,9 +211,9 @@ class Simulation:
             self.goal_reached = True
             self.completion_time = self.t
             self.pose = Pose(self.pose.x, self.pose.y, self.pose.heading_deg, 0.0)
-            notices.append({"type": "goal_reached", "t": self.t})
+            notices.append(GoalReached(t=self.t))
         elif not was_waiting and self.waiting:
-            notices.append({"type": "waiting", "t": self.t})
+            notices.append(Waiting(t=self.t))
         return notices
 
     # -- views -----------------------------------------------------------------------------
@@ -220,47 +229,44 @@ class Simulation:
         after losing the operator) or waiting at a junction."""
         return not self.goal_reached and (self._command is None or self.waiting)
 
-    def metrics(self) -> dict[str, Any]:
+    def metrics(self) -> RunMetrics:
         """The experiment's numbers so far (the paper's Table 3 columns and more)."""
         elapsed = self.completion_time if self.completion_time is not None else self.t
-        return {
-            "completion_time_s": self.completion_time,
-            "elapsed_s": elapsed,
-            "gestures": self.gestures,
-            "wall_hits": self.wall_hits,
-            "success": self.goal_reached,
-            "path_length": self.distance,
-            "avg_speed": self.distance / elapsed if elapsed > 0 else 0.0,
-            "commands": self.commands,
-            "ignored_events": self.ignored_events,
-        }
+        return RunMetrics(
+            completion_time_s=self.completion_time,
+            elapsed_s=elapsed,
+            gestures=self.gestures,
+            wall_hits=self.wall_hits,
+            success=self.goal_reached,
+            path_length=self.distance,
+            avg_speed=self.distance / elapsed if elapsed > 0 else 0.0,
+            commands=self.commands,
+            ignored_events=self.ignored_events,
+        )
 
-    def state(self, trail: bool = True) -> dict[str, Any]:
-        """A JSON-able snapshot for views; ``trail=False`` leaves out the (growing) trail."""
+    def state(self, trail: bool = True, paused: bool = False) -> RobotState:
+        """A snapshot for views; ``trail=False`` leaves out the (growing) trail."""
         cmd = self._command
-        snapshot: dict[str, Any] = {
-            "t": self.t,
-            "map": self.map.name,
-            "controller": self._controller_name,
-            "robot": {
-                "x": self.pose.x,
-                "y": self.pose.y,
-                "heading_deg": self.pose.heading_deg,
-                "speed": self.pose.speed,
-                "radius": self._config.radius,
-            },
-            "command": None
-            if cmd is None
-            else {"heading_deg": cmd.heading_deg, "speed": cmd.speed},
-            "controller_state": self.controller.state(),
-            "wall_hits": self.hits[-50:],
-            "goal_reached": self.goal_reached,
-            "awaiting_command": self.awaiting_command,
-            "metrics": self.metrics(),
-        }
-        if trail:
-            snapshot["trail"] = [list(p) for p in self.trail]
-        return snapshot
+        return RobotState(
+            t=self.t,
+            map=self.map.name,
+            controller=self._controller_name,
+            robot=RobotPose(
+                x=self.pose.x,
+                y=self.pose.y,
+                heading_deg=self.pose.heading_deg,
+                speed=self.pose.speed,
+                radius=self._config.radius,
+            ),
+            command=command_view(cmd),
+            controller_state=self.controller.state(),
+            wall_hits=tuple(self.hits[-50:]),
+            goal_reached=self.goal_reached,
+            awaiting_command=self.awaiting_command,
+            metrics=self.metrics(),
+            paused=paused,
+            trail=tuple(self.trail) if trail else None,
+        )
 
 
 def _robot_config(config: RobotConfig | PointbotConfig | None) -> RobotConfig:

@@ -68,7 +68,7 @@ def pointing_ray(view: BodyView, config: PointbotConfig) -> Ray | None:
     """The ray of a body's live gesture as the configured ray method draws it, or None."""
     if view.gesture is None:
         return None
-    shoulder, elbow, hand = _SIDE_JOINTS[view.gesture["arm"]]
+    shoulder, elbow, hand = _SIDE_JOINTS[view.gesture.arm]
     method = config.detection.ray_method
     origin_joint = {"shoulder-hand": shoulder, "head-hand": Joint.Head, "elbow-hand": elbow}[method]
     world = camera_to_world(view.joints[[int(origin_joint), int(hand)]], config.sensor.yaw_deg)
@@ -298,5 +298,5 @@ def _label(view: BodyView) -> str:
         return f"{role}: holding {view.hold_progress:.0%}"
     if view.phase == "pointing" and view.gesture is not None:
         g = view.gesture
-        return f"{role}: {g['compass']} {g['heading_deg']:.0f}°"
+        return f"{role}: {g.compass} {g.heading_deg:.0f}°"
     return role

@@ -25,7 +25,9 @@ from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
 from app.device.synthetic import ACTION_KINDS
+from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot, nest
+from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")
@@ -313,8 +315,8 @@ class PointbotGui:
         operator = rec.operator_id or "none"
         if gesture is not None:
             state = (
-                f"pointing {gesture['arm']} · **{gesture['compass']}** "
-                f"{gesture['heading_deg']:.0f}° · speed {gesture['speed']:.2f} px/s"
+                f"pointing {gesture.arm} · **{gesture.compass}** "
+                f"{gesture.heading_deg:.0f}° · speed {gesture.speed:.2f} px/s"
             )
         else:
             op = next((b for b in rec.bodies if b.is_operator), None)
@@ -340,19 +342,19 @@ class PointbotGui:
 
         robot = snapshot.robot
         if robot is not None:
-            m = robot["metrics"]
-            pose = robot["robot"]
-            cmd = robot.get("command")
-            command = f"{cmd['heading_deg']:.0f}° at {cmd['speed']:.2f} px/s" if cmd else "none"
-            mode = robot.get("controller_state", {}).get("mode", "")
-            done = "**goal reached** · " if robot.get("goal_reached") else ""
-            paused = "**paused** · " if robot.get("paused") else ""
+            m = robot.metrics
+            pose = robot.robot
+            cmd = robot.command
+            command = f"{cmd.heading_deg:.0f}° at {cmd.speed:.2f} px/s" if cmd else "none"
+            mode = robot.controller_state.mode
+            done = "**goal reached** · " if robot.goal_reached else ""
+            paused = "**paused** · " if robot.paused else ""
             rtext = (
-                f"{done}{paused}{robot['controller']} ({mode})  \n"
-                f"pose ({pose['x']:.1f}, {pose['y']:.1f}) px, {pose['heading_deg']:.0f}°, "
-                f"{pose['speed']:.2f} px/s  \ncommand {command}  \n"
-                f"time {m['elapsed_s']:.1f} s · gestures {m['gestures']} · wall hits "
-                f"{m['wall_hits']} · path {m['path_length']:.0f} px · avg {m['avg_speed']:.2f} px/s"
+                f"{done}{paused}{robot.controller} ({mode})  \n"
+                f"pose ({pose.x:.1f}, {pose.y:.1f}) px, {pose.heading_deg:.0f}°, "
+                f"{pose.speed:.2f} px/s  \ncommand {command}  \n"
+                f"time {m.elapsed_s:.1f} s · gestures {m.gestures} · wall hits "
+                f"{m.wall_hits} · path {m.path_length:.0f} px · avg {m.avg_speed:.2f} px/s"
             )
             if rtext != self._robot_text:
                 self.robot_status.content = rtext
@@ -372,8 +374,8 @@ class PointbotGui:
         if rec_text != self.record_status.content:
             self.record_status.content = rec_text
         source_status = rt.source.status()
-        detail = getattr(source_status, "detail", {}) or {}
-        info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
+        detail = source_status.detail
+        info = f"**{rt.source_name}** · {source_status.frame_rate_hz:.0f} Hz"
         if detail:
             shown = ", ".join(
                 f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
@@ -384,17 +386,17 @@ class PointbotGui:
             self.source_info.content = info
 
 
-def _event_line(event: dict[str, Any]) -> str:
-    kind = event.get("type", "?")
-    t = event.get("t")
+def _event_line(record: EventRecord) -> str:
+    event = record.event
+    t = event.t
     when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
     extra = ""
-    if kind.startswith("pointing_") and "heading_deg" in event:
-        extra = f" {event.get('body_id')} {event['compass']} {event['heading_deg']:.0f}°"
-        if kind == "pointing_ended":
-            extra += f" ({event.get('reason')})"
-    elif kind == "operator_changed":
-        extra = f" → {event.get('body_id')}"
-    elif kind == "config_changed":
-        extra = f" ({event.get('origin')})"
-    return f"`#{event['id']} {when}` {kind}{extra}"
+    if isinstance(event, PointingEvent):
+        extra = f" {event.body_id} {event.compass} {event.heading_deg:.0f}°"
+        if isinstance(event, PointingEnded):
+            extra += f" ({event.reason})"
+    elif isinstance(event, OperatorChanged):
+        extra = f" → {event.body_id}"
+    elif isinstance(event, ConfigChanged):
+        extra = f" ({event.origin})"
+    return f"`#{record.id} {when}` {event.type}{extra}"

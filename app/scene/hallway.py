@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import viser
 
+from app.robot_sim.state import RobotState
 from app.scene.coords import HALLWAY_SCALE, heading_to_world, map_to_world, yaw_wxyz
 from app.scene.meshes import box, circle_segments, cylinder, sphere
 
@@ -121,29 +122,29 @@ class HallwayLayer:
         self._radius = -1.0
         self.status = ""
 
-    def update(self, robot: dict[str, Any]) -> None:
-        pose = robot["robot"]
-        center = map_to_world(np.array([pose["x"], pose["y"]]), z=0.06)
+    def update(self, robot: RobotState) -> None:
+        pose = robot.robot
+        center = map_to_world(np.array([pose.x, pose.y]), z=0.06)
         self.robot.position = tuple(center)
-        self.robot.wxyz = yaw_wxyz(pose["heading_deg"])
-        if pose["radius"] != self._radius:
-            self._radius = pose["radius"]
-            self.robot.scale = pose["radius"] * HALLWAY_SCALE
-        radius_m = pose["radius"] * HALLWAY_SCALE
-        nose = center + heading_to_world(pose["heading_deg"]) * radius_m * 1.4
+        self.robot.wxyz = yaw_wxyz(pose.heading_deg)
+        if pose.radius != self._radius:
+            self._radius = pose.radius
+            self.robot.scale = pose.radius * HALLWAY_SCALE
+        radius_m = pose.radius * HALLWAY_SCALE
+        nose = center + heading_to_world(pose.heading_deg) * radius_m * 1.4
         arrows = np.zeros((2, 2, 3))
         arrows[0] = [center + [0, 0, 0.05], nose + [0, 0, 0.05]]
-        command = robot.get("command")
+        command = robot.command
         if command is not None:
-            length = radius_m * (1.5 + 0.6 * float(command["speed"]))
-            tip = center + heading_to_world(command["heading_deg"]) * length
+            length = radius_m * (1.5 + 0.6 * float(command.speed))
+            tip = center + heading_to_world(command.heading_deg) * length
             arrows[1] = [center + [0, 0, 0.08], tip + [0, 0, 0.08]]
         self.arrows.points = arrows
 
-        trail = robot.get("trail")
+        trail = robot.trail
         # The trail is the biggest array here: redraw it at most 5 times a second of robot time
         # (and at once when it shrank: a reset).
-        t = float(robot.get("t", 0.0))
+        t = float(robot.t)
         due = t - self._trail_t >= TRAIL_PERIOD_S or t < self._trail_t
         if trail is not None and len(trail) != self._trail_len and (due or len(trail) < 3):
             self._trail_t = t
@@ -160,14 +161,14 @@ class HallwayLayer:
                 segments[n:] = world[-1]
             self.trail.points = segments
 
-        hits = robot.get("wall_hits") or []
-        count = int(robot.get("metrics", {}).get("wall_hits", len(hits)))
+        hits = robot.wall_hits
+        count = robot.metrics.wall_hits
         if count != self._hits_len:
             self._hits_len = count
             positions = np.zeros((HIT_CAPACITY, 3))
             scales = np.zeros(HIT_CAPACITY)
             for i, hit in enumerate(hits[-HIT_CAPACITY:]):
-                positions[i] = map_to_world(np.asarray(hit["point"]), z=0.05)
+                positions[i] = map_to_world(np.asarray(hit.point), z=0.05)
                 scales[i] = 0.05
             self.hits.batched_positions = positions
             self.hits.batched_scales = scales

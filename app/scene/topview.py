@@ -102,9 +102,9 @@ class TopViewLayer:
         line_colors = np.full((4, 2, 3), 90, np.uint8)
         gesture = body.gesture
         if gesture is not None:
-            side = 0 if gesture["arm"] == "left" else 1
+            side = 0 if gesture.arm == "left" else 1
             colors[2 + side] = POINTING
-            px, pz = gesture["direction"]
+            px, pz = gesture.direction
             # P is a top-view camera-space vector (x, z); in the map it is (east, north).
             p = camera_to_world(np.array([px, -0.9, pz]), config.sensor.yaw_deg) - camera_to_world(
                 np.zeros(3) + [0.0, -0.9, 0.0], config.sensor.yaw_deg
@@ -116,8 +116,8 @@ class TopViewLayer:
             line_colors[1 + side] = POINTING
             self.direction = (float(px), float(pz))
             self._set_text(
-                f"P = ({px:+.2f}, {pz:+.2f})  heading {gesture['heading_deg']:.0f}° "
-                f"{gesture['compass']}  speed {gesture['speed']:.2f} px/s"
+                f"P = ({px:+.2f}, {pz:+.2f})  heading {gesture.heading_deg:.0f}° "
+                f"{gesture.compass}  speed {gesture.speed:.2f} px/s"
             )
         else:
             self.direction = None

@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 import httpx
+import jsonschema
 import pytest
 
 from app.config import PointbotConfig
@@ -231,3 +232,21 @@ def test_landing_page_and_openapi(client):
     assert bundle.status_code == 200 and len(bundle.content) > 100_000
     info = client.get("/api/info").json()
     assert info["source"] == "synthetic" and info["viser_url"] is None
+
+
+def test_event_schema_is_served_and_every_event_sent_matches_it(server, client):
+    schema = client.get("/api/schema/events").json()
+    kinds = {ref["$ref"].rsplit("/", 1)[-1] for ref in schema["oneOf"]}
+    assert {"PointingStarted", "PointingEnded", "WallHit", "ConfigChanged"} <= kinds
+    started = schema["$defs"]["PointingStarted"]
+    assert started["properties"]["type"]["const"] == "pointing_started"
+    assert {"type", "t", "body_id", "heading_deg", "speed"} <= set(started["required"])
+    assert "elevation_deg" not in started["required"]
+    client.patch("/api/config", json={"detection": {"hold_s": 0.9}})
+    events = client.get("/api/events", params={"limit": 1000}).json()["events"]
+    assert {"config_changed", "pointing_started"} <= {e["type"] for e in events}
+    validator = jsonschema.Draft202012Validator(schema)
+    for event in events:
+        validator.validate(event)
+    with pytest.raises(jsonschema.ValidationError):
+        validator.validate({"type": "pointing_started", "t": 1.0})  # no body, no heading

@@ -10,34 +10,42 @@ from pydantic import ValidationError
 
 from app.config import PointbotConfig, preset_config
 from app.device.ingest import IngestSource
+from app.live.bus import EventRecord
 from app.live.runtime import EventBus, Runtime, flatten, nest
+from app.pipeline.events import RobotPaused, RobotReset, RobotResumed
 from app.pipeline.skeleton import Frame
 from tests.server_support import WAIT_S, gesture
 
 
 def test_bus_ids_increase_and_history_is_bounded():
     bus = EventBus(history=5)
-    records = [bus.publish({"type": "x", "n": i}) for i in range(12)]
-    assert [r["id"] for r in records] == list(range(1, 13))
-    assert [e["n"] for e in bus.since(0, 100)] == [7, 8, 9, 10, 11]
+    records = [bus.publish(RobotPaused(t=float(i))) for i in range(12)]
+    assert [r.id for r in records] == list(range(1, 13))
+    assert [e.event.t for e in bus.since(0, 100)] == [7.0, 8.0, 9.0, 10.0, 11.0]
     assert bus.oldest_id == 8 and bus.last_id == 12
-    assert [e["id"] for e in bus.since(9, 2)] == [10, 11]
-    assert bus.counts["x"] == 12
+    assert [e.id for e in bus.since(9, 2)] == [10, 11]
+    assert bus.counts["robot_paused"] == 12
+    assert records[3].to_json() == {
+        "id": 4,
+        "wall_time": records[3].wall_time,
+        "type": "robot_paused",
+        "t": 3.0,
+    }
 
 
 def test_bus_subscribers_get_every_event_and_a_failing_one_does_not_stop_others():
     bus = EventBus()
     seen: list[int] = []
 
-    def broken(_: dict) -> None:
+    def broken(_: EventRecord) -> None:
         raise RuntimeError("view crashed")
 
     bus.subscribe(broken)
-    unsubscribe = bus.subscribe(lambda e: seen.append(e["id"]))
-    bus.publish({"type": "a"})
-    bus.publish({"type": "b"})
+    unsubscribe = bus.subscribe(lambda e: seen.append(e.id))
+    bus.publish(RobotPaused(t=1.0))
+    bus.publish(RobotResumed(t=2.0))
     unsubscribe()
-    bus.publish({"type": "c"})
+    bus.publish(RobotReset(t=3.0))
     assert seen == [1, 2]
     assert bus.subscriber_count == 1
 

@@ -65,9 +65,14 @@ def test_pointing_event_contents() -> None:
     frames = hold_sequence(lambda t: skeleton(right=(90.0, 90.0), left_hand_y=HEAD_Y + 0.3), 2.0)
     events = run(frames, "robust")
     assert [e["type"] for e in events] == ["operator_changed", "pointing_started"]
-    assert events[0] == {"type": "operator_changed", "t": 1.0, "body_id": "1", "previous": None}
+    assert events[0].to_json() == {
+        "type": "operator_changed",
+        "t": 1.0,
+        "body_id": "1",
+        "previous": None,
+    }
     started = events[1]
-    assert set(started) == {
+    assert set(started.to_json()) == {
         "type",
         "t",
         "body_id",
@@ -220,7 +225,7 @@ def test_body_leaving_view_ends_gesture_and_releases_operator() -> None:
         "operator_changed",
     ]
     assert events[2]["reason"] == "body_lost"
-    assert events[4] == {
+    assert events[4].to_json() == {
         "type": "operator_changed",
         "t": events[4]["t"],
         "body_id": None,

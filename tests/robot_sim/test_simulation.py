@@ -117,7 +117,9 @@ def test_goal_reached_ends_the_run() -> None:
         notices = sim.step(float(np.linalg.norm(end - start)) / 2.0)
         assert sim.pose.position == pytest.approx(end, abs=1e-9)
     assert sim.done and sim.goal_reached and sim.wall_hits == 0
-    assert notices == [{"type": "goal_reached", "t": pytest.approx(187.0 / 2.0 + 10 * 0.25)}]
+    assert [n.to_json() for n in notices] == [
+        {"type": "goal_reached", "t": pytest.approx(187.0 / 2.0 + 10 * 0.25)}
+    ]
     assert sim.distance == pytest.approx(187.0)
     t = sim.t
     assert sim.step(1.0) == [] and sim.t == t  # finished: the clock stops
@@ -146,13 +148,13 @@ def test_state_is_json_and_reset_restores_the_start(sim: Simulation) -> None:
     sim.command(90.0, 2.0)
     for _ in range(20):
         sim.step(0.1)
-    state = json.loads(json.dumps(sim.state()))
+    state = json.loads(json.dumps(sim.state().to_json()))
     assert state["robot"]["x"] == pytest.approx(9.0) and state["robot"]["radius"] == 1.5
     assert state["controller"] == "open-loop" and state["goal_reached"] is False
     assert state["metrics"]["path_length"] == pytest.approx(4.0)
     assert state["trail"][0] == [5.0, 5.0] and state["trail"][-1][0] == pytest.approx(9.0)
     assert len(state["trail"]) == 11  # 0.2 px steps: a point every other step (>= 0.25 px)
-    assert "trail" not in sim.state(trail=False)
+    assert "trail" not in sim.state(trail=False).to_json()
     sim.reset()
     assert (sim.pose.x, sim.pose.y, sim.t, sim.distance) == (5.0, 5.0, 0.0, 0.0)
     assert sim.state()["command"] is None
