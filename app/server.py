@@ -30,7 +30,8 @@ from fastapi import FastAPI
 
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
-from app.device.source import FrameSource, open_source
+from app.device.registry import open_source, resolve
+from app.device.source import FrameSource
 from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
@@ -38,34 +39,28 @@ from app.live.runtime import Runtime
 
 log = logging.getLogger("pointbot.server")
 
-SERVE_SOURCES = ("synthetic", "replay", "ingest", "azure-kinect", "scenario", "live")
-
 
 def make_source(
-    name: str,
+    spec: str,
     config: PointbotConfig,
     robot: SimulationLink | None,
     *,
     file: str | Path | None = None,
     realtime: bool = True,
-) -> FrameSource:
-    """A source by CLI name. ``synthetic`` is the demo: the virtual operator guides the robot."""
-    if name == "synthetic":
-        return DemoSource(config, robot.sim if robot is not None else None, realtime=realtime)
-    if name == "live":  # issue 3's interactive person, without the virtual operator
-        return open_source("synthetic", realtime=realtime)
-    if name == "replay":
-        if file is None:
-            raise ValueError("--source replay needs --file RECORDING (.jsonl or NTU .skeleton)")
-        return open_source("replay", path=file, realtime=realtime, loop=True)
-    if name == "ingest":
-        return open_source("ingest")
-    if name == "scenario":  # a scripted scene; ``file`` names it (see app.device.synthetic)
-        scene = {"scenario": str(file)} if file else {}
-        return open_source("scenario", realtime=realtime, loop=True, noise=True, **scene)
-    if name == "azure-kinect":
-        return open_source("azure-kinect")
-    raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SERVE_SOURCES)}")
+) -> tuple[str, FrameSource]:
+    """``(name, source)`` for a ``--source`` value (see :mod:`app.device.registry`).
+
+    ``synthetic`` with a robot is the demo: the virtual operator guides the robot. ``file`` is
+    the older ``--source replay --file F`` (and ``--source scenario`` with a name) spelling.
+    """
+    if file is not None and ":" not in spec:
+        spec = f"{spec}:{file}"
+    parsed = resolve(spec)
+    options = {**parsed.entry.serve_options, **parsed.options}
+    if parsed.entry.paced:
+        options["realtime"] = realtime
+    sim = robot.sim if robot is not None else None
+    return parsed.name, open_source(parsed.name, robot=sim, config=config, **options)
 
 
 def build_app(
@@ -81,16 +76,15 @@ def build_app(
     config = config or PointbotConfig()
     link = SimulationLink(config) if robot else None
     if isinstance(source, str):
-        name = source
-        source = make_source(name, config, link, file=file, realtime=realtime)
+        name, source = make_source(source, config, link, file=file, realtime=realtime)
     else:
-        name = getattr(source, "name", type(source).__name__)
+        name = source.name
     runtime = Runtime(
         config, source, link, source_name=name, recordings=RecordingManager(recordings_dir)
     )
     if isinstance(source, DemoSource):
         demo = source
-        runtime.on_config(lambda new, _origin: demo.control("config", new))
+        runtime.on_config(lambda new, _origin: demo.set_config(new))
         if demo.sim is not None:
             runtime.add_frame_hook(demo_restart_hook(runtime, demo))
     return create_api(runtime), runtime

@@ -16,7 +16,7 @@ import urllib.error
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 from urllib.parse import urlparse
 
 import typer
@@ -26,7 +26,8 @@ from rich.markup import escape
 from app.device.frame_format import FrameFormatError, encode_frame
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
-from app.device.source import EndOfStream, open_source_spec, parse_source_spec
+from app.device.registry import common_options, open_source, resolve
+from app.device.source import EndOfStream
 from app.pipeline.skeleton import Frame
 
 err = Console(stderr=True, soft_wrap=True)
@@ -45,7 +46,8 @@ def record(
         str,
         typer.Option(
             "--source",
-            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect.",
+            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect "
+            "(see pointbot serve for ingest).",
         ),
     ] = "synthetic",
     seconds: Annotated[
@@ -62,23 +64,20 @@ def record(
 ) -> None:
     """Records a source to JSONL until it ends, --seconds/--frames are reached, or Ctrl-C."""
     try:
-        name, _ = parse_source_spec(source)
+        spec = resolve(source)
     except ValueError as error:
         raise typer.BadParameter(str(error), param_hint="--source") from None
-    if name == "ingest":
+    name = spec.name
+    if spec.entry.needs_server:
         raise typer.BadParameter(
             "the ingest source is fed through a running server (pointbot serve); record there",
             param_hint="--source",
         )
     if name == "synthetic" and seconds is None and max_frames is None:
         err.print("recording the live synthetic source until Ctrl-C (or pass --seconds)")
-    options: dict[str, Any] = {}
-    if name in ("synthetic", "scenario"):
-        options = {"noise": noise, "seed": seed, "realtime": not fast}
-    elif name == "replay":
-        options = {"realtime": not fast}
+    options = common_options(spec.entry, realtime=not fast, noise=noise, seed=seed)
     try:
-        src = open_source_spec(source, **options)
+        src = open_source(name, **{**spec.options, **options})
     except (ValueError, OSError) as error:
         err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
         raise typer.Exit(2) from None

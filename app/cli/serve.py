@@ -11,6 +11,7 @@ import typer
 from rich.console import Console
 
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
+from app.device.registry import resolve
 
 
 def register(app: typer.Typer) -> None:
@@ -23,18 +24,20 @@ def serve(
         str,
         typer.Option(
             "--source",
-            help="synthetic (demo: a virtual operator guides the robot), replay (--file), "
-            "ingest (POST /api/frames, WS /ws/frames), azure-kinect; also live (the "
-            "interactive synthetic person) and scenario.",
+            help="synthetic (demo: a virtual operator guides the robot until you take over), "
+            "synthetic:manual, scenario:NAME, replay:FILE, ingest (POST /api/frames, "
+            "WS /ws/frames), azure-kinect.",
         ),
     ] = "synthetic",
     file: Annotated[
         Path | None,
-        typer.Option("--file", help="Recording to replay (.jsonl or NTU .skeleton), looped."),
+        typer.Option(
+            "--file", help="Deprecated: --source replay:FILE. A recording to replay, looped."
+        ),
     ] = None,
     scenario: Annotated[
         str | None,
-        typer.Option("--scenario", help="With --source scenario: the scripted scene's name."),
+        typer.Option("--scenario", help="Deprecated: --source scenario:NAME."),
     ] = None,
     host: Annotated[str, typer.Option("--host", help="Interface for both servers.")] = "127.0.0.1",
     port: Annotated[
@@ -51,25 +54,25 @@ def serve(
     ] = Path("recordings"),
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
-    from app.server import SERVE_SOURCES, start_server
+    from app.server import start_server
 
     console = Console(stderr=True)
-    if source not in SERVE_SOURCES:
-        raise typer.BadParameter(
-            f"unknown source {source!r}; expected one of {', '.join(SERVE_SOURCES)}",
-            param_hint="--source",
-        )
-    if source == "replay" and file is None:
-        raise typer.BadParameter("--source replay needs --file RECORDING", param_hint="--file")
+    argument = scenario if source == "scenario" and scenario else file
+    spec = f"{source}:{argument}" if argument is not None and ":" not in source else source
+    if argument is not None:
+        console.print(f"note: --file/--scenario are deprecated; use --source {spec}")
+    try:
+        resolve(spec)
+    except ValueError as error:
+        raise typer.BadParameter(str(error), param_hint="--source") from None
     config = build_config(config_file, preset, overrides)
     try:
         server = start_server(
             config,
-            source,
+            spec,
             host=host,
             port=port,
             viser_port=viser_port,
-            file=scenario if source == "scenario" else file,
             recordings_dir=recordings,
         )
     except OSError as error:

@@ -15,9 +15,8 @@ once (also recorded in ``status()``), then ``EndOfStream``. One consumer thread 
 Real-time pacing (30 Hz synthetic, replay at recorded speed) happens inside ``read``,
 driven by an injectable clock so tests never depend on the wall clock.
 
-Sources by name (:data:`SOURCE_NAMES`): ``synthetic`` (live, interactive), ``scenario`` (a
-scripted synthetic scene), ``replay`` (JSONL or NTU file), ``ingest`` (frames pushed over the
-network), ``azure-kinect`` (the sensor, optional extra).
+Sources are opened by name through the one registry, :mod:`app.device.registry` (``synthetic``,
+``scenario``, ``replay``, ``ingest``, ``azure-kinect``, and the ``--source`` grammar).
 """
 
 from __future__ import annotations
@@ -251,70 +250,3 @@ def iter_frames(source: FrameSource, timeout: float | None = None) -> Iterator[F
             yield frame
         elif not source.status().running:
             return
-
-
-SOURCE_NAMES: tuple[str, ...] = ("synthetic", "scenario", "replay", "ingest", "azure-kinect")
-
-
-def open_source(name: str, **options: Any) -> FrameSource:
-    """Opens (but does not start) a source by name with its options.
-
-    - ``synthetic``: :class:`~app.device.synthetic.live.LiveSyntheticSource` (fps, noise, seed,
-      realtime, body, clock, sleep);
-    - ``scenario``: :class:`~app.device.synthetic.scenarios.ScenarioSource` (scenario, loop, ...);
-    - ``replay``: :class:`~app.device.replay.ReplaySource` (path, fmt, realtime, speed, loop);
-    - ``ingest``: :class:`~app.device.ingest.IngestSource` (maxsize);
-    - ``azure-kinect``: :class:`~app.device.azure_kinect.AzureKinectSource` (device_index, ...).
-    """
-    factories: dict[str, Callable[..., FrameSource]] = {
-        "synthetic": _lazy("app.device.synthetic.live", "LiveSyntheticSource"),
-        "scenario": _lazy("app.device.synthetic.scenarios", "ScenarioSource"),
-        "replay": _lazy("app.device.replay", "ReplaySource"),
-        "ingest": _lazy("app.device.ingest", "IngestSource"),
-        "azure-kinect": _lazy("app.device.azure_kinect", "AzureKinectSource"),
-    }
-    if name not in factories:
-        raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SOURCE_NAMES)}")
-    return factories[name](**options)
-
-
-def _lazy(module: str, attribute: str) -> Callable[..., FrameSource]:
-    """Imports a source class only when it is opened (keeps optional extras optional)."""
-
-    def factory(**options: Any) -> FrameSource:
-        import importlib
-
-        return getattr(importlib.import_module(module), attribute)(**options)
-
-    return factory
-
-
-def parse_source_spec(spec: str) -> tuple[str, dict[str, Any]]:
-    """Splits a ``--source`` value into a source name and its options.
-
-    Accepted: ``synthetic``, ``scenario`` or ``scenario:NAME``, ``replay:PATH`` (or just a path
-    ending in .jsonl/.ndjson/.json/.skeleton), ``ingest``, ``azure-kinect``.
-    """
-    from app.device.recordings import RECORDING_SUFFIXES
-
-    name, _, argument = spec.partition(":")
-    if name == "replay":
-        if not argument:
-            raise ValueError("replay needs a file: --source replay:FILE")
-        return "replay", {"path": argument}
-    if name == "scenario":
-        return "scenario", ({"scenario": argument} if argument else {})
-    if name in SOURCE_NAMES and not argument:
-        return name, {}
-    if any(spec.lower().endswith(suffix) for suffix in RECORDING_SUFFIXES):
-        return "replay", {"path": spec}
-    raise ValueError(
-        f"unknown source {spec!r}; expected synthetic, scenario[:NAME], replay:FILE (or a "
-        "recording's path), ingest or azure-kinect"
-    )
-
-
-def open_source_spec(spec: str, **options: Any) -> FrameSource:
-    """:func:`open_source` from a ``--source`` string; ``options`` add to what it implies."""
-    name, implied = parse_source_spec(spec)
-    return open_source(name, **{**implied, **options})

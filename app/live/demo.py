@@ -20,11 +20,13 @@ from __future__ import annotations
 import math
 import threading
 from collections import deque
-from typing import Any, Literal
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from app.config import PointbotConfig
+from app.device.interactive import ArmChoice, OperatorMode
 from app.device.source import PulledSource
 from app.device.synthetic import (
     BODY_PRESETS,
@@ -40,8 +42,10 @@ from app.pipeline.skeleton import Body, Frame
 from app.robot_sim.operator import HallwayOperator
 from app.robot_sim.simulation import Simulation
 
-Mode = Literal["auto", "manual"]
-ArmChoice = Literal["auto", "left", "right"]
+if TYPE_CHECKING:
+    from app.live.runtime import Runtime, Snapshot
+
+Mode = OperatorMode
 
 #: Where passers-by walk: across the view, behind the operator (camera x, z in metres).
 PASSER_PATH = ((-3.0, 3.4), (3.0, 3.4))
@@ -70,7 +74,7 @@ class DemoSource(PulledSource):
         self.fps = fps
         self.seed = seed
         self._k = 0
-        self._controls: deque[tuple[str, Any]] = deque()
+        self._controls: deque[Callable[[], None]] = deque()
         self._controls_lock = threading.Lock()
         self.mode: Mode = "auto" if sim is not None else "manual"
         self.noise_level = float(noise)
@@ -93,29 +97,59 @@ class DemoSource(PulledSource):
         self.arm: ArmChoice = "auto"
         self.speed_hand_m = 0.0
 
-    # ---- controls (any thread) ---------------------------------------------------------------
+    # ---- controls (any thread): each is queued and applied before the next frame ---------------
 
-    def control(self, action: str, value: Any = None) -> None:
-        """Queues one control for the next frame: ``mode`` (auto/manual), ``point`` (one
-        gesture), ``hold`` (True: keep pointing), ``heading``, ``arm`` (auto/left/right),
-        ``speed_hand`` (H, m), ``action`` (an everyday action's kind), ``passer_by``, ``ghost``
-        (a noise skeleton for 3 s), ``noise`` (level, 0 = perfect), ``config`` (a new
-        :class:`~app.config.PointbotConfig`)."""
-        with self._controls_lock:
-            self._controls.append((action, value))
+    @property
+    def guided(self) -> bool:
+        """A virtual operator can guide the robot (there is a simulation to watch)."""
+        return self.sim is not None
 
     def set_mode(self, mode: Mode) -> None:
-        self.control("mode", mode)
+        """``auto``: the virtual operator points; ``manual``: the controls below do."""
+        self._queue(lambda: self._apply_mode(mode))
+
+    def set_heading(self, heading_deg: float) -> None:
+        """The map heading the manual person points at (0 = north, clockwise)."""
+        self._queue(lambda: self._apply_heading(float(heading_deg)))
+
+    def set_arm(self, arm: ArmChoice) -> None:
+        """The pointing arm; ``auto`` picks the natural one for the heading."""
+        self._queue(lambda: self._apply_arm(arm))
+
+    def set_speed_hand(self, height_m: float) -> None:
+        """The other hand's height minus the head's (H, m): the commanded speed."""
+        self._queue(lambda: self._apply_speed_hand(float(height_m)))
 
     def point(self) -> None:
         """Performs one gesture with the manual settings (switches to manual mode)."""
-        self.control("point")
+        self._queue(self._apply_point)
+
+    def hold(self, pointing: bool) -> None:
+        """Keeps pointing (True) until told otherwise (False); switches to manual mode."""
+        self._queue(lambda: self._apply_hold(bool(pointing)))
+
+    def perform_action(self, kind: str) -> None:
+        """An everyday action that is not pointing (one of ``ACTION_KINDS``)."""
+        self._queue(lambda: self._apply_action(str(kind)))
 
     def add_passer_by(self) -> None:
-        self.control("passer_by")
+        self._queue(self._apply_passer_by)
+
+    def add_ghost(self) -> None:
+        """A noise skeleton for a few seconds (the recognizer must reject it)."""
+        self._queue(self._apply_ghost)
 
     def set_noise(self, level: float) -> None:
-        self.control("noise", float(level))
+        """The sensor noise, scaled: 1 is a real sensor in clear view, 0 is perfect."""
+        self._queue(lambda: self._apply_noise(float(level)))
+
+    def set_config(self, config: PointbotConfig) -> None:
+        """A new config (the virtual operator times its gestures by the hold time)."""
+        self._queue(lambda: self._apply_config(config))
+
+    def _queue(self, command: Callable[[], None]) -> None:
+        with self._controls_lock:
+            self._controls.append(command)
 
     # ---- generation (the pipeline thread) ------------------------------------------------------
 
@@ -167,53 +201,65 @@ class DemoSource(PulledSource):
         with self._controls_lock:
             controls = list(self._controls)
             self._controls.clear()
-        for action, value in controls:
-            if action == "mode":
-                self.mode = "auto" if value == "auto" and self.sim is not None else "manual"
-                self._guide = None
-                if self.mode == "auto" and self.holding:
-                    self._manual.stop_pointing()
-                    self.holding = False
-            elif action == "heading":
-                self.heading_deg = float(value) % 360.0
-                self._manual.set_heading(self.heading_deg)
-                self._update_arm()
-            elif action == "arm":
-                self.arm = value if value in ("left", "right") else "auto"
-                self._update_arm()
-            elif action == "speed_hand":
-                self.speed_hand_m = float(value)
-                self._manual.set_speed_hand_height(self.speed_hand_m)
-            elif action == "point":
-                self._manual_mode()
-                self._manual.trigger_gesture(hold_s=max(2.0, self.config.detection.hold_s + 1.0))
-                self.gestures += 1
-            elif action == "hold":
-                self._manual_mode()
-                self.holding = bool(value)
-                if self.holding:
-                    self._manual.start_pointing()
-                    self.gestures += 1
-                else:
-                    self._manual.stop_pointing()
-            elif action == "action":
-                self._manual_mode()
-                self.holding = False
-                self._manual.perform_action(str(value))
-            elif action == "passer_by" and len(self._passers) < MAX_PASSERS:
-                self._add_passer()
-            elif action == "ghost":
-                self._ghost_count += 1
-                center = np.array([self._rng.uniform(-1.0, 1.0), 0.0, self._rng.uniform(1.2, 2.5)])
-                t = self._k / self.fps
-                self._ghosts.append((f"noise-{self._ghost_count}", t + GHOST_S, center))
-            elif action == "config":
-                # The virtual operator times its gestures by the hold time: start it afresh.
-                self.config = value
-                self._guide = None
-            elif action == "noise":
-                self.noise_level = max(0.0, float(value))
-                self._sensor = self._make_sensor(self.noise_level)
+        for command in controls:
+            command()
+
+    def _apply_mode(self, mode: Mode) -> None:
+        self.mode = "auto" if mode == "auto" and self.sim is not None else "manual"
+        self._guide = None
+        if self.mode == "auto" and self.holding:
+            self._manual.stop_pointing()
+            self.holding = False
+
+    def _apply_heading(self, heading_deg: float) -> None:
+        self.heading_deg = heading_deg % 360.0
+        self._manual.set_heading(self.heading_deg)
+        self._update_arm()
+
+    def _apply_arm(self, arm: str) -> None:
+        self.arm = "left" if arm == "left" else "right" if arm == "right" else "auto"
+        self._update_arm()
+
+    def _apply_speed_hand(self, height_m: float) -> None:
+        self.speed_hand_m = height_m
+        self._manual.set_speed_hand_height(height_m)
+
+    def _apply_point(self) -> None:
+        self._manual_mode()
+        self._manual.trigger_gesture(hold_s=max(2.0, self.config.detection.hold_s + 1.0))
+        self.gestures += 1
+
+    def _apply_hold(self, pointing: bool) -> None:
+        self._manual_mode()
+        self.holding = pointing
+        if pointing:
+            self._manual.start_pointing()
+            self.gestures += 1
+        else:
+            self._manual.stop_pointing()
+
+    def _apply_action(self, kind: str) -> None:
+        self._manual_mode()
+        self.holding = False
+        self._manual.perform_action(kind)
+
+    def _apply_passer_by(self) -> None:
+        if len(self._passers) < MAX_PASSERS:
+            self._add_passer()
+
+    def _apply_ghost(self) -> None:
+        self._ghost_count += 1
+        center = np.array([self._rng.uniform(-1.0, 1.0), 0.0, self._rng.uniform(1.2, 2.5)])
+        t = self._k / self.fps
+        self._ghosts.append((f"noise-{self._ghost_count}", t + GHOST_S, center))
+
+    def _apply_config(self, config: PointbotConfig) -> None:
+        self.config = config
+        self._guide = None
+
+    def _apply_noise(self, level: float) -> None:
+        self.noise_level = max(0.0, level)
+        self._sensor = self._make_sensor(self.noise_level)
 
     def _manual_mode(self) -> None:
         self.mode = "manual"
@@ -253,14 +299,16 @@ class DemoSource(PulledSource):
         }
 
 
-def demo_restart_hook(runtime: Any, source: DemoSource, after_s: float = 6.0) -> Any:
+def demo_restart_hook(
+    runtime: Runtime, source: DemoSource, after_s: float = 6.0
+) -> Callable[[Snapshot], None]:
     """A frame hook that starts the demo run over a while after the robot reached the goal.
 
     Only in ``auto`` mode: whoever steers by hand decides for themselves when to reset.
     """
     reached_at: list[float | None] = [None]
 
-    def hook(snapshot: Any) -> None:
+    def hook(snapshot: Snapshot) -> None:
         robot = snapshot.robot
         if source.mode != "auto" or robot is None or not robot.goal_reached:
             reached_at[0] = None
@@ -269,7 +317,8 @@ def demo_restart_hook(runtime: Any, source: DemoSource, after_s: float = 6.0) ->
             reached_at[0] = snapshot.t
         elif snapshot.t is not None and snapshot.t - reached_at[0] >= after_s:
             reached_at[0] = None
-            for event in runtime.robot.reset():
-                runtime.bus.publish(event)
+            if runtime.robot is not None:  # on the loop thread: reset it here, not queued
+                for event in runtime.robot.reset():
+                    runtime.bus.publish(event)
 
     return hook

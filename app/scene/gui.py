@@ -24,6 +24,7 @@ from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
+from app.device.interactive import ArmChoice, InteractiveSource
 from app.device.synthetic import ACTION_KINDS
 from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot, nest
@@ -217,13 +218,12 @@ class PointbotGui:
         source = self.runtime.source
         with gui.add_folder("Source"):
             self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
-            if not callable(getattr(source, "control", None)):
+            if not isinstance(source, InteractiveSource):
                 return
-            auto = getattr(source, "sim", None) is not None
             mode = gui.add_dropdown(
                 "Operator",
-                ("auto", "manual") if auto else ("manual",),
-                initial_value=getattr(source, "mode", "manual"),
+                ("auto", "manual") if source.guided else ("manual",),
+                initial_value=source.mode,
                 hint="auto: the virtual operator guides the robot; manual: you point.",
             )
             heading = gui.add_slider(
@@ -253,36 +253,36 @@ class PointbotGui:
             )  # fmt: skip
             noise = gui.add_slider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
-                initial_value=float(getattr(source, "noise_level", 1.0)),
+                initial_value=float(source.noise_level),
                 hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
             )  # fmt: skip
-            mode.on_update(lambda _: source.control("mode", mode.value))
-            heading.on_update(lambda _: source.control("heading", heading.value))
-            arm.on_update(lambda _: source.control("arm", arm.value))
-            speed_hand.on_update(lambda _: source.control("speed_hand", speed_hand.value))
-            noise.on_update(lambda _: source.control("noise", noise.value))
+            mode.on_update(lambda _: source.set_mode("auto" if mode.value == "auto" else "manual"))
+            heading.on_update(lambda _: source.set_heading(heading.value))
+            arm.on_update(lambda _: source.set_arm(_arm_choice(arm.value)))
+            speed_hand.on_update(lambda _: source.set_speed_hand(speed_hand.value))
+            noise.on_update(lambda _: source.set_noise(noise.value))
 
             def do_point(_: Any) -> None:
-                source.control("point")
+                source.point()
                 mode.value = "manual"
 
             point.on_click(do_point)
 
             def do_hold(_: Any) -> None:
-                source.control("hold", hold.value)
+                source.hold(hold.value)
                 if hold.value:
                     mode.value = "manual"
 
             hold.on_update(do_hold)
 
             def do_everyday(_: Any) -> None:
-                source.control("action", action.value)
+                source.perform_action(action.value)
                 hold.value = False
                 mode.value = "manual"
 
             do_action.on_click(do_everyday)
-            passer.on_click(lambda _: source.control("passer_by"))
-            ghost.on_click(lambda _: source.control("ghost"))
+            passer.on_click(lambda _: source.add_passer_by())
+            ghost.on_click(lambda _: source.add_ghost())
             self.source_mode = mode
 
     # ---- actions ---------------------------------------------------------------------------
@@ -384,6 +384,10 @@ class PointbotGui:
             info += f"  \n{shown}"
         if info != self.source_info.content:
             self.source_info.content = info
+
+
+def _arm_choice(value: str) -> ArmChoice:
+    return "left" if value == "left" else "right" if value == "right" else "auto"
 
 
 def _event_line(record: EventRecord) -> str:

@@ -36,8 +36,8 @@ def test_a_gesture_of_the_synthetic_person_yields_pointing_started_on_the_socket
     source = server.runtime.source
     source.set_mode("manual")  # the virtual operator stops guiding the robot
     with EventSocket(f"{server.ws_url}/ws/events") as events:
-        source.control("heading", 270.0)
-        source.control("arm", "left")
+        source.set_heading(270.0)
+        source.set_arm("left")
         source.point()
         started = events.wait_for(
             lambda e: e["type"] == "pointing_started" and e.get("compass") == "W"
@@ -54,15 +54,15 @@ def test_held_pointing_follows_the_heading_slider_and_steers_the_robot(server, c
     client.patch("/api/config", json={"robot": {"follow_updates": True}})
     client.post("/api/robot/reset")
     with EventSocket(f"{server.ws_url}/ws/events") as events:
-        source.control("arm", "auto")
-        source.control("heading", 0.0)
-        source.control("hold", True)
+        source.set_arm("auto")
+        source.set_heading(0.0)
+        source.hold(True)
         events.wait_for(lambda e: e["type"] == "pointing_started" and e["compass"] == "N")
-        source.control("heading", 45.0)
+        source.set_heading(45.0)
         updated = events.wait_for(
             lambda e: e["type"] == "pointing_updated" and 40.0 < e["heading_deg"] < 60.0
         )
-        source.control("hold", False)
+        source.hold(False)
         ended = events.wait_for(lambda e: e["type"] == "pointing_ended")
     assert updated["compass"] == "NE" and updated["arm"] == "right"
     assert ended["t"] > updated["t"]

@@ -126,3 +126,21 @@ def test_serve_replays_a_recording(tmp_path):
     finally:
         process.send_signal(signal.SIGINT)
         process.communicate(timeout=WAIT_S)
+
+
+def test_serve_takes_the_replay_source_spec(tmp_path):
+    from app.device.frame_format import encode_frame, encode_header
+    from tests.server_support import gesture
+
+    path = tmp_path / "two.jsonl"
+    path.write_text("\n".join([encode_header(), *map(encode_frame, gesture(90.0).frames)]) + "\n")
+    process = _serve("--source", f"replay:{path}", "--port", "0", "--viser-port", "0", cwd=tmp_path)
+    try:
+        api, _, _ = _urls(process)
+        with httpx.Client(timeout=WAIT_S, trust_env=False) as client:
+            health = client.get(f"{api}/api/health").json()
+            assert health["source"] == "replay"
+            assert health["source_status"]["name"] == "replay:two.jsonl"
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.communicate(timeout=WAIT_S)

@@ -10,18 +10,13 @@ import numpy as np
 import pytest
 
 from app.config import preset_config
+from app.device import FrameSource, open_source, open_source_spec, parse_source_spec
 from app.device.azure_kinect import AZURE_JOINT_COUNT, AzureKinectSource, azure_body
 from app.device.frame_format import frame_from_obj
 from app.device.ingest import IngestSource
 from app.device.joint_sets import AZURE_KINECT_JOINTS
 from app.device.kinect2_bridge import body_obj, kinect2_frame_obj
 from app.device.replay import ReplaySource
-from app.device.source import (
-    FrameSource,
-    open_source,
-    open_source_spec,
-    parse_source_spec,
-)
 from app.device.synthetic.live import LiveSyntheticSource
 from app.device.synthetic.scenarios import ScenarioSource
 from app.pipeline.recognizer import Recognizer
@@ -293,3 +288,26 @@ def test_live_everyday_action_fools_paper_but_not_robust() -> None:
         assert len(started) == 1 and started[0]["heading_deg"] == pytest.approx(20.0, abs=1.0)
     with pytest.raises(ValueError, match="unknown action"):
         source.perform_action("juggling")
+
+
+def test_one_registry_serves_every_command() -> None:
+    from app.config import PointbotConfig
+    from app.device.registry import SOURCES, grammar, resolve
+    from app.live.demo import DemoSource
+    from app.robot_sim import Simulation, load_map
+
+    assert grammar() == "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect"
+    assert parse_source_spec("synthetic:manual") == ("synthetic", {"guided": False})
+    assert parse_source_spec("live") == ("synthetic", {"guided": False})  # the older name
+    assert resolve("ingest").entry.needs_server and not resolve("replay:x.jsonl").entry.synthetic
+    with pytest.raises(ValueError, match="takes no argument"):
+        parse_source_spec("ingest:4")
+    # With a simulated robot, synthetic is the guided demo; without one, the plain person.
+    config = PointbotConfig()
+    sim = Simulation(load_map(), config)
+    demo = open_source("synthetic", robot=sim, config=config, realtime=False)
+    assert isinstance(demo, DemoSource) and demo.guided and demo.mode == "auto"
+    manual = open_source("synthetic", robot=sim, config=config, guided=False, realtime=False)
+    assert isinstance(manual, DemoSource) and not manual.guided and manual.mode == "manual"
+    assert isinstance(open_source("synthetic", realtime=False), LiveSyntheticSource)
+    assert list(SOURCES) == ["synthetic", "scenario", "replay", "ingest", "azure-kinect"]

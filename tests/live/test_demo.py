@@ -41,7 +41,7 @@ def test_ghosts_are_rejected_and_passers_by_do_not_take_over(tmp_path):
     runtime, source = _demo(tmp_path)
     source.set_mode("manual")
     _run(runtime, source, 5)
-    source.control("ghost")
+    source.add_ghost()
     source.add_passer_by()
     _run(runtime, source, 10)
     bodies = {b.id: b for b in runtime.snapshot.recognizer.bodies}
