@@ -23,7 +23,7 @@ from app.device.kinect2_bridge import kinect2_frame_obj
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").strip().split("\n")[0])
     parser.add_argument("--url", default="ws://127.0.0.1:8000/ws/frames", help="WS ingest URL")
     parser.add_argument("--seconds", type=float, default=None, help="stop after this long")
     args = parser.parse_args()

@@ -33,7 +33,7 @@ def health(request: Request, runtime: RuntimeDep) -> HealthOut:
     state = request.app.state
     stats = runtime.stats
     source_status = _source_status(runtime)
-    scene_stats = state.scene_stats() if callable(state.scene_stats) else None
+    scene_stats = state.scene_stats() if state.scene_stats is not None else None
     degraded = not runtime.running or (
         isinstance(source_status, dict)
         and source_status.get("last_error") is not None

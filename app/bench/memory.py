@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from app.config import PointbotConfig
+from app.device.source import SourceStatus
 from app.pipeline.skeleton import Frame
 
 FPS = 30.0
@@ -116,6 +117,8 @@ class _Pipeline:
 class _NoSource:
     """The runtime's loop thread is never started: frames are pushed by the benchmark."""
 
+    name = "bench"
+
     def start(self) -> None: ...
 
     def stop(self) -> None: ...
@@ -123,8 +126,8 @@ class _NoSource:
     def read(self, timeout: float | None = None) -> Frame | None:
         return None
 
-    def status(self) -> Any:
-        return {}
+    def status(self) -> SourceStatus:
+        return SourceStatus(name=self.name, connected=False)
 
 
 def run(seconds: float, seed: int = 0, checkpoint_s: float = 60.0) -> dict[str, Any]:

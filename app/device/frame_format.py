@@ -262,7 +262,7 @@ def iter_frames(
         if not stripped:
             continue
         where = f"{prefix}line {line_no}"
-        terminated = line.endswith(b"\n" if isinstance(line, bytes) else "\n")
+        terminated = line.endswith(b"\n") if isinstance(line, bytes) else line.endswith("\n")
         try:
             obj = decode_json(stripped, where)
             if line_no == 1 and header is None and is_header(obj):

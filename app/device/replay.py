@@ -31,7 +31,7 @@ class ReplaySource(PulledSource):
         sleep: Sleep | None = None,
     ) -> None:
         self.path = Path(path)
-        self.fmt = recording_format(self.path, fmt)
+        self.fmt: RecordingFormat = recording_format(self.path, fmt)
         super().__init__(f"replay:{self.path.name}", realtime, speed, clock, sleep)
         self.loop = loop
         self._frames_iter: Iterator[Frame] | None = None

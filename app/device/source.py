@@ -44,13 +44,17 @@ class SourceStatus(BaseModel):
 
     name: str = Field(description="The source's name as given to open_source.")
     connected: bool = Field(description="Frames can arrive: the file is open, the sensor runs.")
-    running: bool = Field(False, description="Between start() and stop().")
-    finished: bool = Field(False, description="A finite source delivered its last frame.")
-    frame_rate_hz: float = Field(0.0, description="Recent rate of delivered frames (frame time).")
-    frames: int = Field(0, description="Frames delivered by read().")
-    frames_dropped: int = Field(0, description="Frames lost: queue overflow or sensor drops.")
-    errors: int = Field(0, description="Rejected inputs or sensor errors so far.")
-    last_error: str | None = Field(None, description="The latest error, for the operator.")
+    running: bool = Field(default=False, description="Between start() and stop().")
+    finished: bool = Field(default=False, description="A finite source delivered its last frame.")
+    frame_rate_hz: float = Field(
+        default=0.0, description="Recent rate of delivered frames (frame time)."
+    )
+    frames: int = Field(default=0, description="Frames delivered by read().")
+    frames_dropped: int = Field(
+        default=0, description="Frames lost: queue overflow or sensor drops."
+    )
+    errors: int = Field(default=0, description="Rejected inputs or sensor errors so far.")
+    last_error: str | None = Field(default=None, description="The latest error, for the operator.")
     detail: dict[str, Any] = Field(default_factory=dict, description="Source-specific extras.")
 
 

@@ -103,7 +103,8 @@ class PointingEvent(WireModel):
     heading_deg: float
     compass: str
     speed: float
-    detection_s: float | None = None
+    detection_s: float
+    """How long the pose was held before the gesture was recognised (s)."""
     elevation_deg: float | None = None
     ray: Ray | None = None
 

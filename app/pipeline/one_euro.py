@@ -34,7 +34,7 @@ class OneEuroFilter:
 
     def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
         """The filtered joints at time ``t`` (a new array; the input is not modified)."""
-        if self._x is None or self._t is None or self._x.shape != x.shape:
+        if self._x is None or self._t is None or self._dx is None or self._x.shape != x.shape:
             return self._restart(t, x)
         dt = t - self._t
         if not dt > 0.0:

@@ -256,7 +256,9 @@ class PointingDetector:
             hold.vetoed_since = None
             hold.frames += 1
             hold.tracked_frames += reading.tracked
-            if t - hold.hold_since < det.hold_s - _TIME_EPSILON_S:
+            since = hold.hold_since
+            assert since is not None  # started above
+            if t - since < det.hold_s - _TIME_EPSILON_S:
                 continue
             # Kinect flags joints inferred for a few frames now and then, which must neither break
             # nor delay the hold; an arm it only guessed at for most of the hold is not a gesture.

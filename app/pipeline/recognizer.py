@@ -230,7 +230,7 @@ class Recognizer:
             return {}
         # Only a hand near shoulder height can start a gesture; most frames have none.
         band = det.tolerance_m
-        candidates = [
+        candidates: list[tuple[int, Side, int]] = [
             (i, side, hand)
             for i, tr in enumerate(people)
             for side, hand, shoulder in _HAND_SHOULDER
@@ -239,7 +239,9 @@ class Recognizer:
         if not candidates:
             return {}
         # Absent joints move far away instead of poisoning the minimum with NaN.
-        joints = np.nan_to_num(np.stack([tr.joints for tr in people]), nan=1e6)  # (N, 25, 3)
+        joints = np.nan_to_num(
+            np.stack([tr.joints for tr in people if tr.joints is not None]), nan=1e6
+        )  # (N, 25, 3)
         owners = [i for i, _, _ in candidates]
         points = joints[owners, [hand for _, _, hand in candidates]]  # (M, 3)
         offsets = joints[None] - points[:, None, None]  # (M, N, 25, 3)

@@ -69,15 +69,19 @@ class Controller(Protocol):
 
     def set_command(self, command: Command | None) -> None:
         """A new pointing command; None is the fail-safe (no operator: stop)."""
+        ...
 
     def drive(self, pose: Pose, dt: float) -> Drive:
         """Heading and speed for the next ``dt`` seconds."""
+        ...
 
     def reset(self) -> None:
         """Forgets everything, as at the start of a run."""
+        ...
 
     def state(self) -> ControllerState:
         """A snapshot for views."""
+        ...
 
 
 class OpenLoopController:

@@ -113,7 +113,7 @@ class Simulation:
         self.ignored_events = 0
         self.goal_reached = False
         self.completion_time: float | None = None
-        self.hits: list[Notice] = []
+        self.hits: list[WallHit] = []
         self.trail: deque[tuple[float, float]] = deque(
             [(self.pose.x, self.pose.y)], maxlen=TRAIL_MAX_POINTS
         )

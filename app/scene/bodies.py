@@ -193,7 +193,7 @@ class BodiesLayer:
 
         for i, view in enumerate(views):
             world = camera_to_world(view.joints, yaw)
-            present = np.isfinite(world).all(axis=1)
+            present = np.asarray(np.isfinite(world).all(axis=1), dtype=bool)
             base = i * NUM_JOINTS
             color = (
                 REJECTED if view.rejected is not None else OPERATOR if view.is_operator else PERSON

@@ -197,7 +197,7 @@ class PointbotGui:
             self.reset = gui.add_button("Reset", icon=viser.Icon.REFRESH)
             self.pause.on_click(lambda _: self._set_paused(True))
             self.resume.on_click(lambda _: self._set_paused(False))
-            self.reset.on_click(lambda _: runtime.reset_robot())
+            self.reset.on_click(lambda _: self._reset_robot())
         with gui.add_folder("Sensor", expand_by_default=False):
             _slider(gui, b, "sensor.yaw_deg", "Yaw (°)", 5.0, -180.0, 180.0)
         self._build_source_folder(gui)
@@ -286,6 +286,9 @@ class PointbotGui:
             self.source_mode = mode
 
     # ---- actions ---------------------------------------------------------------------------
+
+    def _reset_robot(self) -> None:
+        self.runtime.reset_robot()
 
     def _set_paused(self, paused: bool) -> None:
         self.runtime.set_robot_paused(paused)

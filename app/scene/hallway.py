@@ -139,7 +139,7 @@ class HallwayLayer:
             length = radius_m * (1.5 + 0.6 * float(command.speed))
             tip = center + heading_to_world(command.heading_deg) * length
             arrows[1] = [center + [0, 0, 0.08], tip + [0, 0, 0.08]]
-        self.arrows.points = arrows
+        self.arrows.points = arrows.astype(np.float32)
 
         trail = robot.trail
         # The trail is the biggest array here: redraw it at most 5 times a second of robot time
@@ -159,14 +159,14 @@ class HallwayLayer:
                 n = len(world) - 1
                 segments[:n] = np.stack([world[:-1], world[1:]], axis=1)
                 segments[n:] = world[-1]
-            self.trail.points = segments
+            self.trail.points = segments.astype(np.float32)
 
         hits = robot.wall_hits
         count = robot.metrics.wall_hits
         if count != self._hits_len:
             self._hits_len = count
-            positions = np.zeros((HIT_CAPACITY, 3))
-            scales = np.zeros(HIT_CAPACITY)
+            positions = np.zeros((HIT_CAPACITY, 3), np.float32)
+            scales = np.zeros(HIT_CAPACITY, np.float32)
             for i, hit in enumerate(hits[-HIT_CAPACITY:]):
                 positions[i] = map_to_world(np.asarray(hit.point), z=0.05)
                 scales[i] = 0.05

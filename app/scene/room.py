@@ -80,6 +80,7 @@ class RoomLayer:
         ]
         foot = camera_to_world(np.array([0.0, -SENSOR_HEIGHT_M, 0.0]), yaw_deg)
         left, right = (camera_to_world(e, yaw_deg) for e in edges)
-        self.fov.points = np.array([[foot, left], [foot, right], [left, right]]) + [0, 0, 0.004]
+        fov = np.array([[foot, left], [foot, right], [left, right]]) + [0, 0, 0.004]
+        self.fov.points = fov.astype(np.float32)
         facing = "south" if yaw_deg % 360 == 0 else f"yaw {yaw_deg:.0f}°"
         self.sensor_label.text = f"Kinect ({facing})"

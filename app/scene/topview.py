@@ -86,8 +86,8 @@ class TopViewLayer:
         if body is None:
             body = next((b for b in state.bodies if b.rejected is None and not b.stale), None)
         if body is None:
-            self.points.batched_scales = np.zeros(4)
-            self.lines.points = np.zeros((4, 2, 3))
+            self.points.batched_scales = np.zeros(4, np.float32)
+            self.lines.points = np.zeros((4, 2, 3), np.float32)
             self._set_text("no one in view")
             self.direction = None
             return
