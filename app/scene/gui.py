@@ -14,134 +14,19 @@ from __future__ import annotations
 
 import logging
 import math
-import threading
 import time
-from collections.abc import Callable
 from typing import Any
 
 import viser
-from annotated_types import Ge, Gt, Le, Lt
-from pydantic import BaseModel, ValidationError
 
-from app.config import PointbotConfig
 from app.device.interactive import ArmChoice, InteractiveSource
 from app.device.synthetic import ACTION_KINDS
 from app.live.bus import EventRecord
-from app.live.runtime import Runtime, Snapshot, nest
+from app.live.runtime import Runtime, Snapshot
 from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
-from app.validation import validation_message
+from app.scene.bindings import ConfigBindings, checkbox, dropdown, slider
 
 log = logging.getLogger("pointbot.scene")
-
-
-def field_info(path: str) -> tuple[float | None, float | None, str, Any]:
-    """(lower bound, upper bound, description, annotation) of a dotted config field."""
-    model: type[BaseModel] = PointbotConfig
-    *sections, name = path.split(".")
-    for section in sections:
-        model = model.model_fields[section].annotation  # type: ignore[assignment]
-    info = model.model_fields[name]
-    lo = hi = None
-    for meta in info.metadata:
-        if isinstance(meta, Ge):
-            lo = float(meta.ge)  # type: ignore[arg-type]
-        elif isinstance(meta, Gt):
-            lo = float(meta.gt)  # type: ignore[arg-type]
-        elif isinstance(meta, Le):
-            hi = float(meta.le)  # type: ignore[arg-type]
-        elif isinstance(meta, Lt):
-            hi = float(meta.lt)  # type: ignore[arg-type]
-    return lo, hi, info.description or "", info.annotation
-
-
-def config_value(config: PointbotConfig, path: str) -> Any:
-    value: Any = config
-    for part in path.split("."):
-        value = getattr(value, part)
-    return value
-
-
-class ConfigBindings:
-    """Dotted config paths bound to GUI inputs, kept equal to the runtime's config."""
-
-    def __init__(self, runtime: Runtime) -> None:
-        self.runtime = runtime
-        self.handles: dict[str, Any] = {}
-        self._lock = threading.Lock()
-        runtime.on_config(self._config_changed)
-
-    def bind(self, path: str, handle: Any, cast: Callable[[Any], Any] = lambda v: v) -> Any:
-        self.handles[path] = handle
-
-        @handle.on_update
-        def _(event: viser.GuiEvent) -> None:
-            if event.client is None:  # our own write-back (see the module docstring)
-                return
-            value = cast(handle.value)
-            if config_value(self.runtime.config, path) == value:
-                return
-            try:
-                self.runtime.patch_config(nest(path, value), origin="gui")
-            except ValidationError as error:
-                problem = validation_message(error)
-                self.runtime.input_errors.count("config", problem)
-                handle.value = config_value(self.runtime.config, path)
-                event.client.add_notification(
-                    title=f"{path} refused", body=problem, auto_close_seconds=5.0, color="red"
-                )
-
-        return handle
-
-    def sync(self, config: PointbotConfig) -> None:
-        with self._lock:
-            for path, handle in self.handles.items():
-                value = config_value(config, path)
-                if handle.value != value:
-                    handle.value = value
-
-    def _config_changed(self, config: PointbotConfig, origin: str) -> None:
-        self.sync(config)
-
-
-def _slider(
-    gui: viser.GuiApi,
-    bindings: ConfigBindings,
-    path: str,
-    label: str,
-    step: float,
-    lo: float | None = None,
-    hi: float | None = None,
-) -> Any:
-    """A slider over the field's bounds (or a narrower display range), with its description."""
-    f_lo, f_hi, description, _ = field_info(path)
-    lo = f_lo if lo is None else lo
-    hi = f_hi if hi is None else hi
-    assert lo is not None and hi is not None, path
-    value = float(config_value(bindings.runtime.config, path))
-    handle = gui.add_slider(
-        label,
-        min=lo,
-        max=hi,
-        step=step,
-        initial_value=min(max(value, lo), hi),
-        hint=description,
-    )
-    return bindings.bind(path, handle, float)
-
-
-def _checkbox(gui: viser.GuiApi, bindings: ConfigBindings, path: str, label: str) -> Any:
-    _, _, description, _ = field_info(path)
-    value = bool(config_value(bindings.runtime.config, path))
-    return bindings.bind(path, gui.add_checkbox(label, value, hint=description), bool)
-
-
-def _dropdown(
-    gui: viser.GuiApi, bindings: ConfigBindings, path: str, label: str, options: tuple[str, ...]
-) -> Any:
-    _, _, description, _ = field_info(path)
-    value = str(config_value(bindings.runtime.config, path))
-    handle = gui.add_dropdown(label, options, initial_value=value, hint=description)
-    return bindings.bind(path, handle, str)
 
 
 class PointbotGui:
@@ -157,40 +42,40 @@ class PointbotGui:
         with gui.add_folder("Status"):
             self.status = gui.add_markdown("starting…")
         with gui.add_folder("Detection"):
-            _dropdown(gui, b, "preset", "Preset", ("robust", "paper", "custom"))
-            self.tolerance = _slider(gui, b, "detection.tolerance_m", "Tolerance (m)", 0.01, 0.01)
-            self.hold = _slider(gui, b, "detection.hold_s", "Hold time (s)", 0.05, 0.0, 5.0)
-            _dropdown(
+            dropdown(gui, b, "preset", "Preset", ("robust", "paper", "custom"))
+            self.tolerance = slider(gui, b, "detection.tolerance_m", "Tolerance (m)", 0.01, 0.01)
+            self.hold = slider(gui, b, "detection.hold_s", "Hold time (s)", 0.05, 0.0, 5.0)
+            dropdown(
                 gui,
                 b,
                 "detection.ray_method",
                 "Ray",
                 ("shoulder-hand", "head-hand", "elbow-hand"),
             )
-            _slider(gui, b, "detection.release_hysteresis_m", "Release margin (m)", 0.01)
-            _checkbox(gui, b, "detection.require_extension", "Arm stretched")
-            _slider(gui, b, "detection.min_extension", "Min extension", 0.01)
-            _checkbox(gui, b, "detection.check_spread", "Steady direction")
-            _slider(gui, b, "detection.max_spread_deg", "Max spread (°)", 0.5, 0.5, 45.0)
-            _checkbox(gui, b, "detection.reject_symmetric", "Reject both arms")
-            _checkbox(gui, b, "detection.reject_contact", "Reject touching")
-            _checkbox(gui, b, "detection.require_tracked_arm", "Tracked arm only")
-            _slider(gui, b, "detection.min_tracked_share", "Tracked share", 0.05)
-            _checkbox(gui, b, "body.check_plausibility", "Reject noise skeletons")
-            _slider(gui, b, "operator.lost_timeout_s", "Operator timeout (s)", 0.5, 0.0, 10.0)
+            slider(gui, b, "detection.release_hysteresis_m", "Release margin (m)", 0.01)
+            checkbox(gui, b, "detection.require_extension", "Arm stretched")
+            slider(gui, b, "detection.min_extension", "Min extension", 0.01)
+            checkbox(gui, b, "detection.check_spread", "Steady direction")
+            slider(gui, b, "detection.max_spread_deg", "Max spread (°)", 0.5, 0.5, 45.0)
+            checkbox(gui, b, "detection.reject_symmetric", "Reject both arms")
+            checkbox(gui, b, "detection.reject_contact", "Reject touching")
+            checkbox(gui, b, "detection.require_tracked_arm", "Tracked arm only")
+            slider(gui, b, "detection.min_tracked_share", "Tracked share", 0.05)
+            checkbox(gui, b, "body.check_plausibility", "Reject noise skeletons")
+            slider(gui, b, "operator.lost_timeout_s", "Operator timeout (s)", 0.5, 0.0, 10.0)
         with gui.add_folder("Filter", expand_by_default=False):
-            _checkbox(gui, b, "filter.enabled", "One Euro filter")
-            _slider(gui, b, "filter.min_cutoff_hz", "Min cutoff (Hz)", 0.1, 0.1, 10.0)
-            _slider(gui, b, "filter.beta", "Beta", 0.1, 0.0, 20.0)
-            _slider(gui, b, "filter.d_cutoff_hz", "Speed cutoff (Hz)", 0.1, 0.1, 10.0)
+            checkbox(gui, b, "filter.enabled", "One Euro filter")
+            slider(gui, b, "filter.min_cutoff_hz", "Min cutoff (Hz)", 0.1, 0.1, 10.0)
+            slider(gui, b, "filter.beta", "Beta", 0.1, 0.0, 20.0)
+            slider(gui, b, "filter.d_cutoff_hz", "Speed cutoff (Hz)", 0.1, 0.1, 10.0)
         with gui.add_folder("Speed"):
-            _slider(gui, b, "speed.v_min", "V min (px/s)", 0.1, 0.0, 20.0)
-            _slider(gui, b, "speed.v_max", "V max (px/s)", 0.1, 0.0, 20.0)
-            _slider(gui, b, "speed.h_min_m", "H at V min (m)", 0.05, -1.5, 1.5)
-            _slider(gui, b, "speed.h_max_m", "H at V max (m)", 0.05, -1.5, 1.5)
+            slider(gui, b, "speed.v_min", "V min (px/s)", 0.1, 0.0, 20.0)
+            slider(gui, b, "speed.v_max", "V max (px/s)", 0.1, 0.0, 20.0)
+            slider(gui, b, "speed.h_min_m", "H at V min (m)", 0.05, -1.5, 1.5)
+            slider(gui, b, "speed.h_max_m", "H at V max (m)", 0.05, -1.5, 1.5)
         with gui.add_folder("Robot"):
-            _dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
-            _checkbox(gui, b, "robot.follow_updates", "Follow updates")
+            dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
+            checkbox(gui, b, "robot.follow_updates", "Follow updates")
             self.robot_status = gui.add_markdown("")
             self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
             self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
@@ -199,7 +84,7 @@ class PointbotGui:
             self.resume.on_click(lambda _: self._set_paused(False))
             self.reset.on_click(lambda _: self._reset_robot())
         with gui.add_folder("Sensor", expand_by_default=False):
-            _slider(gui, b, "sensor.yaw_deg", "Yaw (°)", 5.0, -180.0, 180.0)
+            slider(gui, b, "sensor.yaw_deg", "Yaw (°)", 5.0, -180.0, 180.0)
         self._build_source_folder(gui)
         with gui.add_folder("Recording", expand_by_default=False):
             self.record = gui.add_button("Start recording", icon=viser.Icon.PLAYER_RECORD)
@@ -220,27 +105,27 @@ class PointbotGui:
             self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
             if not isinstance(source, InteractiveSource):
                 return
-            mode = gui.add_dropdown(
+            mode = gui.adddropdown(
                 "Operator",
                 ("auto", "manual") if source.guided else ("manual",),
                 initial_value=source.mode,
                 hint="auto: the virtual operator guides the robot; manual: you point.",
             )
-            heading = gui.add_slider(
+            heading = gui.addslider(
                 "Heading (°)", min=0, max=355, step=5, initial_value=0,
                 hint="Map heading the synthetic person points at (0 = north, clockwise).",
             )  # fmt: skip
-            arm = gui.add_dropdown("Arm", ("auto", "left", "right"), initial_value="auto")
-            speed_hand = gui.add_slider(
+            arm = gui.adddropdown("Arm", ("auto", "left", "right"), initial_value="auto")
+            speed_hand = gui.addslider(
                 "Speed hand H (m)", min=-0.6, max=0.6, step=0.05, initial_value=0.0,
                 hint="The other hand's height minus the head's (equation 2).",
             )  # fmt: skip
             point = gui.add_button("Point", icon=viser.Icon.HAND_FINGER)
-            hold = gui.add_checkbox(
+            hold = gui.addcheckbox(
                 "Keep pointing", False,
                 hint="Hold the arm up; move the heading and speed-hand sliders to steer live.",
             )  # fmt: skip
-            action = gui.add_dropdown(
+            action = gui.adddropdown(
                 "Not pointing", ACTION_KINDS, initial_value=ACTION_KINDS[0],
                 hint="Everyday actions that bring a hand to shoulder height: the robust preset "
                 "must not take them for pointing.",
@@ -251,7 +136,7 @@ class PointbotGui:
                 "Add noise skeleton", icon=viser.Icon.GHOST,
                 hint="A sensor ghost for 3 s: the plausibility checks must reject it.",
             )  # fmt: skip
-            noise = gui.add_slider(
+            noise = gui.addslider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
                 initial_value=float(source.noise_level),
                 hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",

@@ -259,7 +259,7 @@ def test_gui_controls_patch_the_config_and_follow_it(viser_server, tmp_path):
 
 
 def test_slider_ranges_come_from_the_config_model(viser_server, tmp_path):
-    from app.scene.gui import field_info
+    from app.scene.bindings import field_info
 
     assert field_info("detection.hold_s")[:2] == (0.0, 10.0)
     assert field_info("detection.tolerance_m")[:2] == (0.0, 0.5)
