@@ -2,7 +2,7 @@
 
 A long-running server must not grow with its run time: every history (events, trails, filter
 state, per-body tracks) has to be bounded. The check runs the pipeline as the server composes
-it: the virtual operator's synthetic frames (issue 4's hallway operator, who points the robot
+it: the virtual operator's synthetic frames (the hallway operator, who points the robot
 down the hallway again and again) → :class:`~app.live.runtime.Runtime` (recognizer, event bus,
 snapshots) → the robot simulation, faster than real time. Where the runtime is not available it
 falls back to recognizer → simulation directly and says so in ``"pipeline"``.

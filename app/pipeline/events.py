@@ -255,11 +255,11 @@ def event_json_schema() -> dict[str, Any]:
 
     adapter: TypeAdapter[Any] = TypeAdapter(Annotated[Event, Field(discriminator="type")])
     schema = adapter.json_schema(mode="serialization")
-    for definition in schema.get("$defs", {}).values():
-        if "type" in definition.get("properties", {}):  # always sent, though it has a default
-            required = definition.setdefault("required", [])
-            if "type" not in required:
-                required.insert(0, "type")
+    for cls in EVENT_CLASSES:  # what to_json() always sends, defaults included
+        definition = schema["$defs"][cls.__name__]
+        definition["required"] = [
+            f.name for f in dataclasses.fields(cls) if f.name not in cls._omit_none
+        ]
     schema["title"] = "pointbot event"
     schema["description"] = (
         "One event as GET /api/events and /ws/events send it (plus 'id' and 'wall_time'), "

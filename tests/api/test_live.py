@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import time
+from pathlib import Path
 
 import httpx
 import jsonschema
@@ -242,11 +244,23 @@ def test_event_schema_is_served_and_every_event_sent_matches_it(server, client):
     assert started["properties"]["type"]["const"] == "pointing_started"
     assert {"type", "t", "body_id", "heading_deg", "speed"} <= set(started["required"])
     assert "elevation_deg" not in started["required"]
+    source = server.runtime.source
+    source.set_mode("manual")
+    with EventSocket(f"{server.ws_url}/ws/events") as socket:
+        source.set_heading(90.0)
+        source.point()
+        socket.wait_for(lambda e: e["type"] == "pointing_ended")
     client.patch("/api/config", json={"detection": {"hold_s": 0.9}})
     events = client.get("/api/events", params={"limit": 1000}).json()["events"]
-    assert {"config_changed", "pointing_started"} <= {e["type"] for e in events}
+    assert {"config_changed", "pointing_started", "pointing_ended"} <= {e["type"] for e in events}
     validator = jsonschema.Draft202012Validator(schema)
     for event in events:
         validator.validate(event)
     with pytest.raises(jsonschema.ValidationError):
         validator.validate({"type": "pointing_started", "t": 1.0})  # no body, no heading
+
+
+def test_the_documented_event_schema_is_the_served_one(client):
+    text = (Path(__file__).resolve().parents[2] / "docs" / "events.md").read_text(encoding="utf-8")
+    documented = json.loads(text.split("```json\n", 1)[1].split("```", 1)[0])
+    assert documented == client.get("/api/schema/events").json()

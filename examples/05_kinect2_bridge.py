@@ -3,7 +3,7 @@
 Set-up on the Windows machine with the sensor:
 
     pip install pykinect2 comtypes websockets      # plus this repository: pip install -e .
-    python examples/kinect2_bridge.py --url ws://SERVER:8000/ws/frames
+    python examples/05_kinect2_bridge.py --url ws://SERVER:8000/ws/frames
 
 Then start the server elsewhere with ``pointbot serve --source ingest``. Each body frame becomes
 one JSON frame message in pointbot's format (see docs/device.md), converted by

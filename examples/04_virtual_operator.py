@@ -1,6 +1,6 @@
 """Render a synthetic operator's pointing gestures and run them through the recognizer.
 
-    python examples/virtual_operator.py
+    python examples/04_virtual_operator.py
 
 Shows the API the simulator and the evaluation use: each gesture comes with its ground truth
 (the intended heading, when the hand entered the shoulder band), so the recognizer's heading
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from app.config import preset_config
 from app.device.synthetic import SensorNoise, VirtualOperator
-from app.pipeline.recognizer import Recognizer
+from app.pipeline import PointingStarted, Recognizer
 
 
 def main() -> None:
@@ -24,12 +24,12 @@ def main() -> None:
         t = gesture.t_next
         for frame in frames + gesture.frames:
             for event in recognizer.process(frame):
-                if event["type"] == "pointing_started":
+                if isinstance(event, PointingStarted):
                     truth = gesture.truth
-                    error = (event["heading_deg"] - truth.heading_deg + 180) % 360 - 180
-                    delay = event["t"] - truth.t_band_enter
+                    error = (event.heading_deg - truth.heading_deg + 180) % 360 - 180
+                    delay = event.t - truth.t_band_enter
                     print(f"pointed {truth.heading_deg:6.1f}°  recognised "
-                          f"{event['heading_deg']:6.1f}° (error {error:+.2f}°), "
+                          f"{event.heading_deg:6.1f}° (error {error:+.2f}°), "
                           f"{delay:.2f} s after the hand reached shoulder height")  # fmt: skip
 
 
