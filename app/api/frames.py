@@ -27,7 +27,7 @@ from app.device.frame_format import (
     is_header,
     parse_header,
 )
-from app.live.ingest import IngestError, submit_obj, supports_ingest
+from app.live.ingest import IngestError, IngestTarget, submit_obj, supports_ingest
 from app.live.runtime import Runtime
 
 #: The largest request body ``POST /api/frames`` accepts (a batch of frames as a JSON array or
@@ -185,6 +185,8 @@ def _ingest(runtime: Runtime, items: list[Item]) -> dict[str, Any]:
     A first item that is a header (``{"format": "pointbot-frames", ...}``) applies to the rest,
     as in a file.
     """
+    target = runtime.source
+    assert isinstance(target, IngestTarget)  # the routes refuse other sources (409)
     header = Header()
     accepted = rejected = 0
     last_t = None
@@ -196,7 +198,7 @@ def _ingest(runtime: Runtime, items: list[Item]) -> dict[str, Any]:
             if n == 0 and is_header(obj):
                 header = parse_header(obj, where)
                 continue
-            last_t = submit_obj(runtime.source, obj, where, header)
+            last_t = submit_obj(target, obj, where, header)
             accepted += 1
         except IngestError as error:
             rejected += 1

@@ -7,22 +7,29 @@ a bad frame, counting it itself; the API counts it too, in ``/api/health``.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 from app.device.frame_format import FrameFormatError, Header
+from app.pipeline.skeleton import Frame
 
 IngestError = FrameFormatError
 
 
-def supports_ingest(source: Any) -> bool:
-    return callable(getattr(source, "submit_obj", None))
+@runtime_checkable
+class IngestTarget(Protocol):
+    """A source frames can be pushed into (:class:`~app.device.ingest.IngestSource`)."""
+
+    def submit_obj(self, obj: Any, where: str = "frame", header: Header | None = None) -> Frame:
+        """Validates and queues one decoded frame; raises FrameFormatError (what and where)."""
+        ...
 
 
-def submit_obj(source: Any, obj: Any, where: str = "frame", header: Header | None = None) -> float:
+def supports_ingest(source: object) -> bool:
+    return isinstance(source, IngestTarget)
+
+
+def submit_obj(
+    source: IngestTarget, obj: Any, where: str = "frame", header: Header | None = None
+) -> float:
     """Validates and queues one decoded frame object; returns its ``t``."""
-    frame = (
-        source.submit_obj(obj, where, header)
-        if header is not None
-        else source.submit_obj(obj, where)
-    )
-    return float(frame.t)
+    return float(source.submit_obj(obj, where, header).t)

@@ -40,7 +40,7 @@ class SceneView:
         self.room = RoomLayer(server)
         self.bodies = BodiesLayer(server)
         self.topview = TopViewLayer(server)
-        map_json = getattr(runtime.robot, "map_json", None)
+        map_json = runtime.robot.map_json if runtime.robot is not None else None
         self.hallway = HallwayLayer(server, map_json) if map_json is not None else None
         self.gui = PointbotGui(server, runtime)
         self.rendered = 0
