@@ -2,8 +2,8 @@
 
 A long-running server must not grow with its run time: every history (events, trails, filter
 state, per-body tracks) has to be bounded. The check runs the pipeline as the server composes
-it: the virtual operator's synthetic frames (issue 4's hallway operator, who points the robot
-down the hallway again and again) → :class:`~app.runtime.Runtime` (recognizer, event bus,
+it: the virtual operator's synthetic frames (the hallway operator, who points the robot
+down the hallway again and again) → :class:`~app.live.runtime.Runtime` (recognizer, event bus,
 snapshots) → the robot simulation, faster than real time. Where the runtime is not available it
 falls back to recognizer → simulation directly and says so in ``"pipeline"``.
 
@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from app.config import PointbotConfig
+from app.device.source import SourceStatus
 from app.pipeline.skeleton import Frame
 
 FPS = 30.0
@@ -76,8 +77,8 @@ class _Pipeline:
         self.trials = 0
         self.events = 0
         try:
-            from app.runtime import Runtime
-            from app.sim_link import SimulationLink
+            from app.live.robot_link import SimulationLink
+            from app.live.runtime import Runtime
 
             self.link = SimulationLink(config, load_map())
             self.runtime: Any = Runtime(
@@ -116,6 +117,8 @@ class _Pipeline:
 class _NoSource:
     """The runtime's loop thread is never started: frames are pushed by the benchmark."""
 
+    name = "bench"
+
     def start(self) -> None: ...
 
     def stop(self) -> None: ...
@@ -123,8 +126,8 @@ class _NoSource:
     def read(self, timeout: float | None = None) -> Frame | None:
         return None
 
-    def status(self) -> Any:
-        return {}
+    def status(self) -> SourceStatus:
+        return SourceStatus(name=self.name, connected=False)
 
 
 def run(seconds: float, seed: int = 0, checkpoint_s: float = 60.0) -> dict[str, Any]:

@@ -15,6 +15,7 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from app.config import PRESETS
+from app.device.frame_format import FrameFormatError
 from app.device.recordings import RecordingFormat
 from app.evaluation.negatives import evaluate_negatives
 from app.evaluation.report import (
@@ -33,7 +34,6 @@ from app.evaluation.runs import (
     run_accuracy,
     run_scenarios,
 )
-from app.frame_format import FrameFormatError
 
 eval_app = typer.Typer(
     name="eval",

@@ -187,7 +187,7 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
     band_truth = trial.truth_for(config)
     for frame in trial.frames:
         for event in recognizer.process(frame):
-            if event["type"] != "pointing_started" or event["t"] < truth.t_start:
+            if event.type != "pointing_started" or event.t < truth.t_start:
                 continue
             if band_truth is None:
                 ideal_t = band_enter = math.nan
@@ -198,15 +198,13 @@ def score_trial(trial: RenderedTrial, config: PointbotConfig) -> TrialResult:
                 direction=spec.direction,
                 index=spec.index,
                 detected=True,
-                error_deg=heading_difference_deg(event["heading_deg"], truth.intended_heading_deg),
-                recognizer_error_deg=heading_difference_deg(
-                    event["heading_deg"], truth.heading_deg
-                ),
-                detection_s=event["t"] - band_enter,
-                recognizer_detection_s=float(event["detection_s"]),
-                latency_s=event["t"] - ideal_t,
-                arm=event["arm"],
-                arm_correct=event["arm"] == truth.arm,
+                error_deg=heading_difference_deg(event.heading_deg, truth.intended_heading_deg),
+                recognizer_error_deg=heading_difference_deg(event.heading_deg, truth.heading_deg),
+                detection_s=event.t - band_enter,
+                recognizer_detection_s=float(event.detection_s),
+                latency_s=event.t - ideal_t,
+                arm=event.arm,
+                arm_correct=event.arm == truth.arm,
             )
     return TrialResult(direction=spec.direction, index=spec.index, detected=False)
 

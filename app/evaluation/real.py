@@ -40,6 +40,7 @@ from app.device.synthetic import (
 from app.evaluation.negatives import recording_seconds
 from app.evaluation.protocol import RenderedTrial, render_trials, trial_specs
 from app.evaluation.variation import PoseVariation
+from app.pipeline.events import PointingStarted
 from app.pipeline.geometry import heading_difference_deg
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
@@ -73,9 +74,9 @@ def _labels(paths: Sequence[Path]) -> dict[str, dict[str, Any]]:
     return labels
 
 
-def _started(frames: Sequence[Frame], config: PointbotConfig) -> list[dict[str, Any]]:
+def _started(frames: Sequence[Frame], config: PointbotConfig) -> list[PointingStarted]:
     recognizer = Recognizer(config)
-    return [e for f in frames for e in recognizer.process(f) if e["type"] == "pointing_started"]
+    return [e for f in frames for e in recognizer.process(f) if isinstance(e, PointingStarted)]
 
 
 @dataclass(frozen=True, slots=True)
@@ -169,7 +170,7 @@ def _synthetic_recall(trials: Sequence[RenderedTrial], config: PointbotConfig) -
         return None
     hits = 0
     for trial in trials:
-        events = [e for e in _started(trial.frames, config) if e["t"] >= trial.truth.t_start]
+        events = [e for e in _started(trial.frames, config) if e.t >= trial.truth.t_start]
         hits += bool(events) and (
             heading_difference_deg(events[0]["heading_deg"], trial.truth.heading_deg)
             <= HEADING_TOLERANCE_DEG

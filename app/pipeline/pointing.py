@@ -234,7 +234,9 @@ class PointingDetector:
             hold.vetoed_since = None
             hold.frames += 1
             hold.tracked_frames += reading.tracked
-            held_s = t - hold.hold_since
+            since = hold.hold_since
+            assert since is not None  # started above
+            held_s = t - since
             if held_s >= det.hold_s - _LATE_WINDOW_S:
                 hold.late_x += direction[0]
                 hold.late_z += direction[1]
