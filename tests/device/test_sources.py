@@ -262,7 +262,7 @@ def test_kinect2_bridge_script_explains_a_missing_sdk() -> None:
     except ImportError:
         pass
     result = subprocess.run(
-        [sys.executable, str(repo / "examples" / "kinect2_bridge.py"), "--seconds", "0"],
+        [sys.executable, str(repo / "examples" / "05_kinect2_bridge.py"), "--seconds", "0"],
         capture_output=True,
         text=True,
         env={**os.environ, "PYTHONPATH": str(repo)},
