@@ -90,7 +90,7 @@ class StateOut(BaseModel):
     operator_id: str | None
     gesture: GestureOut | None
     bodies: list[BodyOut]
-    robot: RobotState | None
+    robot: RobotOut | None
 
 
 class EventsOut(BaseModel):

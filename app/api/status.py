@@ -10,7 +10,15 @@ from fastapi import APIRouter, Request
 from pydantic import BaseModel
 
 from app.api.deps import RuntimeDep
-from app.api.models import GestureOut, HealthOut, InfoOut, InputErrorsOut, StateOut, body_out
+from app.api.models import (
+    GestureOut,
+    HealthOut,
+    InfoOut,
+    InputErrorsOut,
+    RobotOut,
+    StateOut,
+    body_out,
+)
 
 router = APIRouter(tags=["status"])
 
@@ -80,5 +88,5 @@ def state(runtime: RuntimeDep) -> StateOut:
         operator_id=rec.operator_id,
         gesture=GestureOut(**rec.gesture.to_json()) if rec.gesture else None,
         bodies=[body_out(b) for b in rec.bodies],
-        robot=snap.robot,
+        robot=RobotOut.of(snap.robot, None) if snap.robot is not None else None,
     )
