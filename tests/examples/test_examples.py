@@ -72,7 +72,7 @@ def test_00_reads_a_given_recording_and_prints_the_wire_json(tmp_path: Path) -> 
     assert len(started) == 7 and started[0]["compass"] == "N"
     assert set(started[0]) == {
         "type", "t", "body_id", "arm", "direction", "heading_deg", "compass", "speed",
-        "detection_s",
+        "detection_s", "elevation_deg", "ray",
     }  # fmt: skip
 
 
