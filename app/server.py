@@ -30,7 +30,7 @@ from fastapi import FastAPI
 
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
-from app.device.source import FrameSource, open_source
+from app.device.source import FrameSource, open_source, open_source_spec
 from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
@@ -38,7 +38,16 @@ from app.live.runtime import Runtime
 
 log = logging.getLogger("pointbot.server")
 
-SERVE_SOURCES = ("synthetic", "replay", "ingest", "azure-kinect", "scenario", "live")
+SERVE_SOURCES = (
+    "synthetic",
+    "replay",
+    "ingest",
+    "azure-kinect",
+    "scenario",
+    "live",
+    "webcam",
+    "realsense",
+)
 
 
 def make_source(
@@ -65,6 +74,10 @@ def make_source(
         return open_source("scenario", realtime=realtime, loop=True, noise=True, **scene)
     if name == "azure-kinect":
         return open_source("azure-kinect")
+    if name in ("webcam", "realsense"):  # ``file``: the camera index, video file or serial
+        spec = f"{name}:{file}" if file is not None else name
+        loop = {"loop": True} if name == "webcam" else {}
+        return open_source_spec(spec, realtime=realtime, **loop)
     raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SERVE_SOURCES)}")
 
 
@@ -88,6 +101,9 @@ def build_app(
     runtime = Runtime(
         config, source, link, source_name=name, recordings=RecordingManager(recordings_dir)
     )
+    frame_processed = getattr(source, "frame_processed", None)
+    if callable(frame_processed):  # camera sources measure capture -> event latency
+        runtime.add_frame_hook(lambda snapshot: frame_processed(snapshot.frame))
     if isinstance(source, DemoSource):
         demo = source
         runtime.on_config(lambda new, _origin: demo.control("config", new))

@@ -30,6 +30,8 @@ from app.device.source import EndOfStream, open_source_spec, parse_source_spec
 from app.pipeline.skeleton import Frame
 
 err = Console(stderr=True, soft_wrap=True)
+#: Sources that report a missing device in their status instead of raising.
+SENSORS = ("azure-kinect", "webcam", "realsense")
 
 
 def register(app: typer.Typer) -> None:
@@ -45,7 +47,8 @@ def record(
         str,
         typer.Option(
             "--source",
-            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect.",
+            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect, "
+            "webcam[:INDEX|:VIDEO], realsense.",
         ),
     ] = "synthetic",
     seconds: Annotated[
@@ -75,11 +78,11 @@ def record(
     options: dict[str, Any] = {}
     if name in ("synthetic", "scenario"):
         options = {"noise": noise, "seed": seed, "realtime": not fast}
-    elif name == "replay":
+    elif name in ("replay", "webcam", "realsense"):
         options = {"realtime": not fast}
     try:
         src = open_source_spec(source, **options)
-    except (ValueError, OSError) as error:
+    except (ValueError, OSError, RuntimeError) as error:
         err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
         raise typer.Exit(2) from None
     first_t: float | None = None
@@ -91,10 +94,13 @@ def record(
                 try:
                     frame = src.read(timeout=0.5)
                 except EndOfStream:
+                    status = src.status()
+                    if name in SENSORS and written == 0 and status.last_error:
+                        raise OSError(status.last_error) from None
                     break
                 if frame is None:
                     status = src.status()
-                    if not status.connected and status.last_error and name == "azure-kinect":
+                    if not status.connected and status.last_error and name in SENSORS:
                         raise OSError(status.last_error)
                     continue
                 first_t = frame.t if first_t is None else first_t

@@ -24,8 +24,8 @@ def serve(
         typer.Option(
             "--source",
             help="synthetic (demo: a virtual operator guides the robot), replay (--file), "
-            "ingest (POST /api/frames, WS /ws/frames), azure-kinect; also live (the "
-            "interactive synthetic person) and scenario.",
+            "ingest (POST /api/frames, WS /ws/frames), azure-kinect, webcam[:INDEX|:VIDEO], "
+            "realsense; also live (the interactive synthetic person) and scenario.",
         ),
     ] = "synthetic",
     file: Annotated[
@@ -54,6 +54,9 @@ def serve(
     from app.server import SERVE_SOURCES, start_server
 
     console = Console(stderr=True)
+    camera, _, camera_argument = source.partition(":")
+    if camera in ("webcam", "realsense"):  # the camera index, video file or serial follows
+        source, file = camera, Path(camera_argument) if camera_argument else None
     if source not in SERVE_SOURCES:
         raise typer.BadParameter(
             f"unknown source {source!r}; expected one of {', '.join(SERVE_SOURCES)}",
@@ -72,6 +75,9 @@ def serve(
             file=scenario if source == "scenario" else file,
             recordings_dir=recordings,
         )
+    except FileNotFoundError as error:  # a video or recording that is not there
+        console.print(f"[red]error:[/red] {error}")
+        raise typer.Exit(code=1) from None
     except OSError as error:
         console.print(f"[red]error:[/red] cannot serve on {host}:{port}: {error}")
         raise typer.Exit(code=1) from None

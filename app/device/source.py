@@ -17,7 +17,8 @@ driven by an injectable clock so tests never depend on the wall clock.
 
 Sources by name (:data:`SOURCE_NAMES`): ``synthetic`` (live, interactive), ``scenario`` (a
 scripted synthetic scene), ``replay`` (JSONL or NTU file), ``ingest`` (frames pushed over the
-network), ``azure-kinect`` (the sensor, optional extra).
+network), ``azure-kinect`` (the sensor, optional extra), ``webcam`` (MediaPipe Pose on a camera
+or a video file, extra ``camera``), ``realsense`` (MediaPipe and depth, extra ``realsense``).
 """
 
 from __future__ import annotations
@@ -253,7 +254,15 @@ def iter_frames(source: FrameSource, timeout: float | None = None) -> Iterator[F
             return
 
 
-SOURCE_NAMES: tuple[str, ...] = ("synthetic", "scenario", "replay", "ingest", "azure-kinect")
+SOURCE_NAMES: tuple[str, ...] = (
+    "synthetic",
+    "scenario",
+    "replay",
+    "ingest",
+    "azure-kinect",
+    "webcam",
+    "realsense",
+)
 
 
 def open_source(name: str, **options: Any) -> FrameSource:
@@ -264,7 +273,9 @@ def open_source(name: str, **options: Any) -> FrameSource:
     - ``scenario``: :class:`~app.device.synthetic.scenarios.ScenarioSource` (scenario, loop, ...);
     - ``replay``: :class:`~app.device.replay.ReplaySource` (path, fmt, realtime, speed, loop);
     - ``ingest``: :class:`~app.device.ingest.IngestSource` (maxsize);
-    - ``azure-kinect``: :class:`~app.device.azure_kinect.AzureKinectSource` (device_index, ...).
+    - ``azure-kinect``: :class:`~app.device.azure_kinect.AzureKinectSource` (device_index, ...);
+    - ``webcam``: :class:`~app.device.camera.webcam.WebcamSource` (device, realtime, loop, ...);
+    - ``realsense``: :class:`~app.device.camera.realsense.RealSenseSource` (serial, ...).
     """
     factories: dict[str, Callable[..., FrameSource]] = {
         "synthetic": _lazy("app.device.synthetic.live", "LiveSyntheticSource"),
@@ -272,6 +283,8 @@ def open_source(name: str, **options: Any) -> FrameSource:
         "replay": _lazy("app.device.replay", "ReplaySource"),
         "ingest": _lazy("app.device.ingest", "IngestSource"),
         "azure-kinect": _lazy("app.device.azure_kinect", "AzureKinectSource"),
+        "webcam": _lazy("app.device.camera.webcam", "WebcamSource"),
+        "realsense": _lazy("app.device.camera.realsense", "RealSenseSource"),
     }
     if name not in factories:
         raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SOURCE_NAMES)}")
@@ -293,7 +306,8 @@ def parse_source_spec(spec: str) -> tuple[str, dict[str, Any]]:
     """Splits a ``--source`` value into a source name and its options.
 
     Accepted: ``synthetic``, ``scenario`` or ``scenario:NAME``, ``replay:PATH`` (or just a path
-    ending in .jsonl/.ndjson/.json/.skeleton), ``ingest``, ``azure-kinect``.
+    ending in .jsonl/.ndjson/.json/.skeleton), ``ingest``, ``azure-kinect``,
+    ``webcam[:INDEX|:VIDEO]``, ``realsense[:SERIAL]``.
     """
     from app.device.recordings import RECORDING_SUFFIXES
 
@@ -304,13 +318,17 @@ def parse_source_spec(spec: str) -> tuple[str, dict[str, Any]]:
         return "replay", {"path": argument}
     if name == "scenario":
         return "scenario", ({"scenario": argument} if argument else {})
+    if name == "webcam":
+        return "webcam", {"device": argument or 0}
+    if name == "realsense":
+        return "realsense", ({"serial": argument} if argument else {})
     if name in SOURCE_NAMES and not argument:
         return name, {}
     if any(spec.lower().endswith(suffix) for suffix in RECORDING_SUFFIXES):
         return "replay", {"path": spec}
     raise ValueError(
         f"unknown source {spec!r}; expected synthetic, scenario[:NAME], replay:FILE (or a "
-        "recording's path), ingest or azure-kinect"
+        "recording's path), ingest, azure-kinect, webcam[:INDEX|:VIDEO] or realsense"
     )
 
 

@@ -26,6 +26,7 @@ from pydantic import BaseModel, ValidationError
 from app.config import PointbotConfig
 from app.device.synthetic import ACTION_KINDS
 from app.live.runtime import Runtime, Snapshot, nest
+from app.scene.source_info import source_summary
 from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")
@@ -371,15 +372,7 @@ class PointbotGui:
         )
         if rec_text != self.record_status.content:
             self.record_status.content = rec_text
-        source_status = rt.source.status()
-        detail = getattr(source_status, "detail", {}) or {}
-        info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
-        if detail:
-            shown = ", ".join(
-                f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
-                for k, v in list(detail.items())[:4]
-            )
-            info += f"  \n{shown}"
+        info = source_summary(rt.source_name, rt.source.status())
         if info != self.source_info.content:
             self.source_info.content = info
 

@@ -60,6 +60,9 @@ class LatencyMeter:
     def add(self, ms: float) -> None:
         self._values.append(ms)
 
+    def values(self) -> np.ndarray:
+        return np.fromiter(self._values, float)
+
     def summary(self) -> dict[str, float | None]:
         if not self._values:
             return {"p50": None, "p95": None, "last": None}

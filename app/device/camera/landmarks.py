@@ -128,9 +128,7 @@ def tracking_states(visibility: np.ndarray, thresholds: VisibilityThresholds) ->
     return states
 
 
-def landmarks_to_joints(
-    points: np.ndarray, states: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def landmarks_to_joints(points: np.ndarray, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(33, 3)`` landmark positions and states -> ``(25, 3)`` joints and ``(25,)`` states.
 
     Axes and units are kept: call :func:`camera_to_kinect` on the result (or on the input).

@@ -29,7 +29,13 @@ import numpy as np
 
 from app.device.camera.capture import CameraInfo, CameraSource, Captured
 from app.device.camera.landmarks import VisibilityThresholds, pose_body
-from app.device.camera.pose import CameraSetupError, PoseEstimator, PoseLandmarks, PoseModel
+from app.device.camera.pose import (
+    CameraSetupError,
+    PoseEstimator,
+    PoseLandmarks,
+    PoseModel,
+    require_mediapipe,
+)
 from app.device.camera.projection import Intrinsics, deproject, sample_depth
 from app.pipeline.skeleton import INFERRED, TRACKED, Body, Frame
 
@@ -107,6 +113,7 @@ class RealSenseSource(CameraSource):
         loader: Callable[[], ModuleType] = _load_pyrealsense2,
         retry_s: float = 2.0,
     ) -> None:
+        require_mediapipe()  # the camera may come later; the pose model must be here now
         super().__init__("realsense", realtime=realtime, retry_s=retry_s)
         self.serial = serial
         self.requested = (width, height, fps)

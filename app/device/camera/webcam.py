@@ -23,7 +23,7 @@ import numpy as np
 
 from app.device.camera.capture import CameraInfo, CameraSource, Captured
 from app.device.camera.landmarks import VisibilityThresholds, pose_body
-from app.device.camera.pose import CameraSetupError, PoseEstimator, PoseModel
+from app.device.camera.pose import CameraSetupError, PoseEstimator, PoseModel, require_mediapipe
 from app.device.camera.projection import Intrinsics, estimate_translation
 from app.pipeline.skeleton import Frame
 
@@ -70,6 +70,8 @@ class WebcamSource(CameraSource):
         is_file = isinstance(self.device, Path)
         if is_file and not self.device.is_file():  # type: ignore[union-attr]
             raise FileNotFoundError(f"webcam: no such video file: {self.device}")
+        require_mediapipe()  # fail now, with the install command, not later on the thread
+        require_opencv()
         label = self.device.name if isinstance(self.device, Path) else str(self.device)
         super().__init__(f"webcam:{label}", realtime=realtime, queue_size=queue_size)
         self.loop = loop and is_file
