@@ -163,6 +163,7 @@ class RealSenseSource(CameraSource):
         )
         self._rs, self._pipeline = rs, pipeline
         self._align = rs.align(rs.stream.color)
+        self._estimator.estimate(np.zeros((color.height, color.width, 3), np.uint8))  # warm up
         name = profile.get_device().get_info(rs.camera_info.name)
         return CameraInfo(str(name), int(color.width), int(color.height), float(fps))
 

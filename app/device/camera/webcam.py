@@ -123,6 +123,9 @@ class WebcamSource(CameraSource):
         self._fps = reported if math.isfinite(reported) and 1.0 <= reported <= 1000.0 else 30.0
         self._capture_handle = handle
         self._intrinsics = Intrinsics.from_fov(width, height, self.fov_deg)
+        # The first image through the graph loads the model (a second or more): do it now, so
+        # the first real frame's latency is the camera's, not the start-up's.
+        self._estimator.estimate(np.zeros((height, width, 3), np.uint8))
         return CameraInfo(str(self.device), width, height, round(self._fps, 3))
 
     def _close_device(self) -> None:

@@ -25,7 +25,7 @@ def _landmarks(seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).uniform(-0.8, 0.8, (NUM_LANDMARKS, 3))
 
 
-def L(name: str) -> int:  # noqa: N802 - reads like the landmark tables
+def L(name: str) -> int:
     return LANDMARK_INDEX[name]
 
 
@@ -115,7 +115,7 @@ def test_mediapipe_sees_the_cameraman_and_his_arms_but_not_his_left_foot(photo):
 
 
 def test_the_cameraman_as_a_kinect_body_has_human_proportions_and_kinect_handedness(photo):
-    rgb, marks = photo
+    _rgb, marks = photo
     intrinsics = Intrinsics.from_fov(512, 512, 60.0)
     weights = np.where(marks.visibility >= 0.5, marks.visibility, 0.0)
     translation = estimate_translation(marks.world, marks.pixels, weights, intrinsics)

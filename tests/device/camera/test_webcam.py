@@ -55,7 +55,7 @@ def test_only_the_bundled_full_model_is_used_and_nothing_is_downloaded(video, mo
     monkeypatch.setattr(urllib.request, "urlopen", no_network)
     assert bundled_models() == ("full",)
     PoseEstimator("full").close()  # builds the graph offline
-    with pytest.raises(CameraSetupError, match="pose_landmark_lite.tflite missing"):
+    with pytest.raises(CameraSetupError, match=r"pose_landmark_lite\.tflite missing"):
         PoseEstimator("lite")
     with pytest.raises(CameraSetupError, match="does not download models"):
         PoseEstimator("heavy")
