@@ -10,23 +10,24 @@ from __future__ import annotations
 
 from typing import Any
 
+from app.device.source import SourceStatus
 
-def source_summary(name: str, status: Any) -> str:
-    """Markdown for the source line from a ``SourceStatus`` (or anything with its fields)."""
-    detail = dict(getattr(status, "detail", {}) or {})
-    text = f"**{name}** · {getattr(status, 'frame_rate_hz', 0):.0f} Hz"
+
+def source_summary(name: str, status: SourceStatus) -> str:
+    """Markdown for the source line of the GUI's status."""
+    detail = dict(status.detail)
+    text = f"**{name}** · {status.frame_rate_hz:.0f} Hz"
     camera = detail.pop("camera", None)
     if isinstance(camera, dict):
-        text += f"  \n{camera_summary(camera, getattr(status, 'frames_dropped', 0))}"
+        text += f"  \n{camera_summary(camera, status.frames_dropped)}"
     if detail:
         shown = ", ".join(
             f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
             for k, v in list(detail.items())[:4]
         )
         text += f"  \n{shown}"
-    last_error = getattr(status, "last_error", None)
-    if camera is not None and last_error and not getattr(status, "connected", True):
-        text += f"  \n⚠ {last_error}"
+    if camera is not None and status.last_error and not status.connected:
+        text += f"  \n⚠ {status.last_error}"
     return text
 
 

@@ -49,7 +49,7 @@ def test_record_stops_after_seconds_or_frames(tmp_path: Path) -> None:
 
 
 def test_record_rejects_bad_sources(tmp_path: Path) -> None:
-    result = runner.invoke(app, ["record", "--source", "webcam", "--out", str(tmp_path / "x")])
+    result = runner.invoke(app, ["record", "--source", "thermal", "--out", str(tmp_path / "x")])
     assert result.exit_code == 2 and "unknown source" in result.output
     result = runner.invoke(app, ["record", "--source", "ingest", "--out", str(tmp_path / "x")])
     assert result.exit_code == 2 and "running server" in result.output

@@ -59,7 +59,7 @@ def test_source_specs() -> None:
     with pytest.raises(ValueError, match="replay needs a file"):
         parse_source_spec("replay")
     with pytest.raises(ValueError, match="unknown source"):
-        parse_source_spec("webcam")
+        parse_source_spec("thermal")
     source = open_source_spec("scenario:walk-in-out", realtime=False)
     assert source.status().name == "scenario:walk-in-out"
 

@@ -45,8 +45,9 @@ def test_landmarks_are_back_projected_with_the_depth_under_them(recorded):
 
     _rgb, depth, marks = recorded
     body = realsense_body(marks, depth, CAMERA, max_gap_m=10.0)
-    for joint, name in ((Joint.ShoulderLeft, "left_shoulder"), (Joint.ElbowRight, "right_elbow"),
-                        (Joint.WristRight, "right_wrist"), (Joint.HipLeft, "left_hip")):  # fmt: skip
+    pairs = ((Joint.ShoulderLeft, "left_shoulder"), (Joint.ElbowRight, "right_elbow"),
+             (Joint.WristRight, "right_wrist"), (Joint.HipLeft, "left_hip"))  # fmt: skip
+    for joint, name in pairs:
         u, v = marks.pixels[LANDMARK_INDEX[name]]
         np.testing.assert_allclose(body.joints[joint], _kinect_from_pixel(u, v, WALL_M), atol=1e-9)
         assert body.tracking[joint] == TRACKED

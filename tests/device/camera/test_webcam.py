@@ -161,3 +161,7 @@ def test_pointbot_record_writes_a_webcam_video_as_a_recording(video, tmp_path):
 
     missing = _app("record", "--source", "webcam:gone.mp4", "--out", str(out), cwd=tmp_path)
     assert missing.returncode == 2 and "no such video file" in missing.stderr
+    no_camera = tmp_path / "none.jsonl"
+    absent = _app("record", "--source", "webcam:57", "--out", str(no_camera), cwd=tmp_path)
+    assert absent.returncode == 2 and "no camera at index 57" in absent.stderr
+    assert not no_camera.exists()  # nothing recorded, no empty file left behind
