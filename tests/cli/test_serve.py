@@ -91,9 +91,9 @@ def test_serve_prints_the_real_ports_and_stops_on_a_signal(sig, tmp_path):
 
 
 def test_serve_refuses_unknown_sources_and_replay_without_a_file(tmp_path):
-    bad = _serve("--source", "webcam", cwd=tmp_path)
+    bad = _serve("--source", "thermal", cwd=tmp_path)
     out, _ = bad.communicate(timeout=WAIT_S)
-    assert bad.returncode != 0 and "unknown source 'webcam'" in out
+    assert bad.returncode != 0 and "unknown source 'thermal'" in out
     replay = _serve("--source", "replay", cwd=tmp_path)
     out, _ = replay.communicate(timeout=WAIT_S)
     assert replay.returncode != 0 and "--file" in out

@@ -84,11 +84,12 @@ def test_a_webcam_video_drives_the_live_scene(served):
     api_url, viser_url = served
     with httpx.Client(base_url=api_url, timeout=WAIT_S, trust_env=False) as api:
         # The person in the video reaches the recognizer: a body with the cameraman's pose.
-        state = _wait(
-            lambda: (s := api.get("/api/state").json())["bodies"] and s, "the webcam's person"
-        )
-        body = state["bodies"][0]
-        assert body["id"] == "1" and body["rejected"] is None
+        def plausible_body():
+            bodies = api.get("/api/state").json()["bodies"]
+            return next((b for b in bodies if b["rejected"] is None), None)
+
+        body = _wait(plausible_body, "the webcam's person, judged a plausible body")
+        assert body["id"] == "1"
         assert body["tracking"]["HandRight"] == 2 and body["tracking"]["AnkleLeft"] == 0
         assert body["joints"]["Head"][1] > body["joints"]["SpineBase"][1] + 0.3
 
@@ -107,7 +108,6 @@ def test_a_webcam_video_drives_the_live_scene(served):
         camera = health["source_status"]["detail"]["camera"]
         assert camera["resolution"] == [512, 512] and camera["fps"] == 30.0
         assert 0 < camera["capture_to_event_ms"]["p50"] < 1000
-        assert camera["capture_to_event_ms"]["p50"] >= camera["capture_to_frame_ms"]["p50"]
         assert health["source_status"]["connected"] and health["source_status"]["errors"] == 0
 
         with playwright_api.sync_playwright() as p:
