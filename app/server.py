@@ -34,7 +34,7 @@ from app.device.source import FrameSource, open_source, open_source_spec
 from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
-from app.live.runtime import Runtime
+from app.live.runtime import Runtime, Snapshot
 
 log = logging.getLogger("pointbot.server")
 
@@ -103,7 +103,11 @@ def build_app(
     )
     frame_processed = getattr(source, "frame_processed", None)
     if callable(frame_processed):  # camera sources measure capture -> event latency
-        runtime.add_frame_hook(lambda snapshot: frame_processed(snapshot.frame))
+
+        def measure_latency(snapshot: Snapshot) -> None:
+            frame_processed(snapshot.frame)
+
+        runtime.add_frame_hook(measure_latency)
     if isinstance(source, DemoSource):
         demo = source
         runtime.on_config(lambda new, _origin: demo.control("config", new))

@@ -35,7 +35,7 @@ def shifted(image: np.ndarray, dx: int) -> np.ndarray:
     import cv2
 
     height, width = image.shape[:2]
-    matrix = np.float32([[1, 0, dx], [0, 1, 0]])
+    matrix = np.array([[1.0, 0.0, dx], [0.0, 1.0, 0.0]], dtype=np.float32)
     return cv2.warpAffine(image, matrix, (width, height), borderMode=cv2.BORDER_REPLICATE)
 
 
@@ -45,7 +45,7 @@ def cameraman_video(path: Path, frames: int = 12, fps: float = 30.0) -> Path:
 
     rgb = cameraman_rgb()
     height, width = rgb.shape[:2]
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), fps, (width, height))
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"MJPG"), fps, (width, height))
     assert writer.isOpened()
     for i in range(frames):
         writer.write(cv2.cvtColor(shifted(rgb, (i % 7) - 3), cv2.COLOR_RGB2BGR))

@@ -44,10 +44,10 @@ def make_video(path: Path, frames: int = FRAMES, fps: float = FPS) -> Path:
     if image is None:
         raise FileNotFoundError(f"bench image missing: {MEDIA}")
     height, width = image.shape[:2]
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), fps, (width, height))
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"MJPG"), fps, (width, height))
     for i in range(frames):
         shift = 8.0 * math.sin(2 * math.pi * i / (2 * fps))
-        matrix = np.float32([[1, 0, shift], [0, 1, 0]])
+        matrix = np.array([[1.0, 0.0, shift], [0.0, 1.0, 0.0]], dtype=np.float32)
         writer.write(
             cv2.warpAffine(image, matrix, (width, height), borderMode=cv2.BORDER_REPLICATE)
         )

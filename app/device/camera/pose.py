@@ -43,7 +43,7 @@ def require_mediapipe() -> ModuleType:
 
 def model_file(pose_module: ModuleType, model: PoseModel) -> Path:
     """Where the installed MediaPipe keeps a pose landmark model (present or not)."""
-    package = Path(pose_module.__file__).resolve().parents[2]
+    package = Path(str(pose_module.__file__)).resolve().parents[2]
     return package / "modules" / "pose_landmark" / f"pose_landmark_{model}.tflite"
 
 

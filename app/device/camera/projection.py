@@ -22,6 +22,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,7 +45,7 @@ class Intrinsics:
         return cls(width, height, fx, fx, width / 2.0, height / 2.0)
 
 
-def deproject(pixels: np.ndarray, depth_m: np.ndarray, intrinsics: Intrinsics) -> np.ndarray:
+def deproject(pixels: ArrayLike, depth_m: ArrayLike, intrinsics: Intrinsics) -> np.ndarray:
     """Pixels ``(N, 2)`` (u right, v down) with depths ``(N,)`` (metres along z) -> ``(N, 3)``."""
     pixels = np.asarray(pixels, dtype=np.float64).reshape(-1, 2)
     depth = np.asarray(depth_m, dtype=np.float64).reshape(-1)
@@ -53,7 +54,7 @@ def deproject(pixels: np.ndarray, depth_m: np.ndarray, intrinsics: Intrinsics) -
     return np.stack([x, y, depth], axis=1)
 
 
-def sample_depth(depth_m: np.ndarray, pixels: np.ndarray, radius: int = 2) -> np.ndarray:
+def sample_depth(depth_m: ArrayLike, pixels: ArrayLike, radius: int = 2) -> np.ndarray:
     """The median valid depth in a ``(2r+1)²`` window at each pixel; NaN where none is valid.
 
     A depth image has holes (0) at edges and on dark or shiny surfaces, and a single pixel at a
@@ -61,8 +62,9 @@ def sample_depth(depth_m: np.ndarray, pixels: np.ndarray, radius: int = 2) -> np
     """
     depth_m = np.asarray(depth_m, dtype=np.float64)
     height, width = depth_m.shape
+    pixels = np.asarray(pixels, dtype=np.float64).reshape(-1, 2)
     out = np.full(len(pixels), np.nan)
-    for i, (u, v) in enumerate(np.asarray(pixels, dtype=np.float64)):
+    for i, (u, v) in enumerate(pixels):
         if not (math.isfinite(u) and math.isfinite(v)):
             continue
         col, row = round(u), round(v)
@@ -78,9 +80,9 @@ def sample_depth(depth_m: np.ndarray, pixels: np.ndarray, radius: int = 2) -> np
 
 
 def estimate_translation(
-    relative: np.ndarray,
-    pixels: np.ndarray,
-    weights: np.ndarray,
+    relative: ArrayLike,
+    pixels: ArrayLike,
+    weights: ArrayLike,
     intrinsics: Intrinsics,
     min_points: int = 4,
 ) -> np.ndarray | None:
