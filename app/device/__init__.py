@@ -8,6 +8,8 @@
   read and written durably;
 - :mod:`.ingest`: the bounded queue behind the server's frame endpoints;
 - :mod:`.azure_kinect`, :mod:`.kinect2_bridge`: real sensors;
+- :mod:`.camera`: a webcam or a RealSense through MediaPipe Pose (extras ``camera``,
+  ``realsense``);
 - :mod:`.jitter`: measuring a recording's jitter (NTU vs the sensor model).
 
 See docs/device.md.
