@@ -13,6 +13,9 @@ Two runs:
 - ``live``: the video played at its 30 fps as a camera would deliver it; capture → event is the
   time from the frame's due instant to the recognizer having processed it (what a person
   pointing waits for beyond the gesture's hold), and frames the source had to skip are counted.
+
+The machine's one-minute load average before and after is part of the result: on a shared
+machine other processes take the core too, and the figures are only comparable at similar load.
 """
 
 from __future__ import annotations
@@ -118,6 +121,7 @@ def bench_camera() -> dict[str, Any]:
         import cv2  # type: ignore[import-not-found]  # noqa: F401
     except (ImportError, RuntimeError) as error:
         return {"skipped": str(error)}
+    load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as folder, one_core() as core:
         video = make_video(Path(folder) / "bench_640x480.avi")
         throughput = _run(video, realtime=False)
@@ -127,6 +131,7 @@ def bench_camera() -> dict[str, Any]:
         "bundled_models": list(bundled_models()),
         "video": f"640x480 MJPEG, {FRAMES} frames at {FPS:.0f} fps (real photo, swaying)",
         "core": core,
+        "load_average_1min": [round(load_before, 2), round(os.getloadavg()[0], 2)],
         "throughput": throughput,
         "live": live,
         "target": ">= 30 frames/s, capture -> event < 100 ms",
