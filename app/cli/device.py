@@ -1,7 +1,7 @@
 """``pointbot record``, ``convert`` and ``send``: moving skeleton frames between sources and files.
 
-- ``record`` writes any source (synthetic, a scenario, a replay, the Azure Kinect) to a durable
-  JSONL file;
+- ``record`` writes any source (synthetic, a scenario, a replay, the Azure Kinect, a webcam or
+  video file, a RealSense) to a durable JSONL file;
 - ``convert`` turns NTU RGB+D ``.skeleton`` files (or JSONL in another joint set) into pointbot's
   canonical JSONL;
 - ``send`` streams a recording to a running server's ingest endpoint at its recorded rate, to
