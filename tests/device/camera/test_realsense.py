@@ -126,7 +126,7 @@ def _wait_for_error(source) -> str:
 
 
 def test_without_pyrealsense2_the_source_reports_what_to_install(recorded):
-    from app.device.source import open_source
+    from app.device.registry import open_source
 
     def missing():
         raise ImportError("No module named 'pyrealsense2'")
@@ -138,7 +138,7 @@ def test_without_pyrealsense2_the_source_reports_what_to_install(recorded):
 
 def test_without_a_camera_the_source_says_none_is_connected(recorded):
     pytest.importorskip("pyrealsense2", reason="pyrealsense2 is not installed")
-    from app.device.source import open_source
+    from app.device.registry import open_source
 
     source = open_source("realsense")
     assert type(source).__name__ == "RealSenseSource"

@@ -15,7 +15,8 @@ import pytest
 
 from app.device.camera.pose import CameraSetupError, require_mediapipe
 from app.device.recordings import read_recording
-from app.device.source import EndOfStream, iter_frames, open_source, parse_source_spec
+from app.device.registry import open_source, parse_source_spec
+from app.device.source import EndOfStream, iter_frames
 from app.pipeline.skeleton import NOT_TRACKED, TRACKED, Joint
 from tests.camera_support import cameraman_video, require_camera_extra
 
@@ -23,7 +24,7 @@ REPO = Path(__file__).resolve().parents[3]
 
 
 def test_the_source_grammar_names_cameras_and_video_files():
-    assert parse_source_spec("webcam") == ("webcam", {"device": 0})
+    assert parse_source_spec("webcam") == ("webcam", {})  # camera 0
     assert parse_source_spec("webcam:1") == ("webcam", {"device": "1"})
     assert parse_source_spec("webcam:clips/point.mp4") == ("webcam", {"device": "clips/point.mp4"})
     assert parse_source_spec("realsense") == ("realsense", {})
