@@ -296,7 +296,10 @@ def test_one_registry_serves_every_command() -> None:
     from app.live.demo import DemoSource
     from app.robot_sim import Simulation, load_map
 
-    assert grammar() == "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect"
+    assert grammar() == (
+        "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect, webcam[:DEVICE], "
+        "realsense[:SERIAL]"
+    )
     assert parse_source_spec("synthetic:manual") == ("synthetic", {"guided": False})
     assert parse_source_spec("live") == ("synthetic", {"guided": False})  # the older name
     assert resolve("ingest").entry.needs_server and not resolve("replay:x.jsonl").entry.synthetic
