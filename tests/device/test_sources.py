@@ -313,4 +313,12 @@ def test_one_registry_serves_every_command() -> None:
     manual = open_source("synthetic", robot=sim, config=config, guided=False, realtime=False)
     assert isinstance(manual, DemoSource) and not manual.guided and manual.mode == "manual"
     assert isinstance(open_source("synthetic", realtime=False), LiveSyntheticSource)
-    assert list(SOURCES) == ["synthetic", "scenario", "replay", "ingest", "azure-kinect"]
+    assert list(SOURCES) == [
+        "synthetic",
+        "scenario",
+        "replay",
+        "ingest",
+        "azure-kinect",
+        "webcam",
+        "realsense",
+    ]
