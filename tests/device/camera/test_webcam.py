@@ -166,3 +166,11 @@ def test_pointbot_record_writes_a_webcam_video_as_a_recording(video, tmp_path):
     absent = _app("record", "--source", "webcam:57", "--out", str(no_camera), cwd=tmp_path)
     assert absent.returncode == 2 and "no camera at index 57" in absent.stderr
     assert not no_camera.exists()  # nothing recorded, no empty file left behind
+
+
+def test_pointbot_serve_refuses_a_missing_video_with_its_name(tmp_path, video):
+    done = _app("serve", "--source", "webcam:gone.mp4", "--port", "0", "--viser-port", "0",
+                cwd=tmp_path)  # fmt: skip
+    assert done.returncode == 1
+    assert "webcam: no such video file: gone.mp4" in done.stderr
+    assert "cannot serve" not in done.stderr
