@@ -9,7 +9,9 @@ tracks a moving person as it would in a webcam stream. The process is pinned to 
 Two runs:
 
 - ``throughput``: every frame, as fast as possible (``realtime=False``): frames per second from
-  the first frame read to the last one processed by the recognizer;
+  the first frame read to the last one processed by the recognizer, and the CPU time per frame
+  (all threads; on the one core, 1000 / ``cpu_ms_per_frame`` is the rate an otherwise idle core
+  reaches, whatever else the machine runs);
 - ``live``: the video played at its 30 fps as a camera would deliver it; capture → event is the
   time from the frame's due instant to the recognizer having processed it (what a person
   pointing waits for beyond the gesture's hold), and frames the source had to skip are counted.
@@ -81,13 +83,16 @@ def _run(video: Path, realtime: bool) -> dict[str, Any]:
     recognizer = Recognizer(PointbotConfig())
     frames = with_person = 0
     started: float | None = None
+    cpu_started = 0.0
     for frame in iter_frames(source, timeout=1.0):
-        started = time.perf_counter() if started is None else started
+        if started is None:
+            started, cpu_started = time.perf_counter(), time.process_time()
         recognizer.process(frame)
         source.frame_processed(frame)
         frames += 1
         with_person += bool(frame.bodies)
     elapsed = time.perf_counter() - (started or time.perf_counter())
+    cpu_s = time.process_time() - cpu_started
     status = source.status()
     source.stop()
     event_ms = source.capture_to_event.values()
@@ -97,6 +102,7 @@ def _run(video: Path, realtime: bool) -> dict[str, Any]:
         "frames_with_person": with_person,
         "frames_dropped": status.frames_dropped,
         "frames_per_s": round((frames - 1) / elapsed, 1) if frames > 1 and elapsed > 0 else 0.0,
+        "cpu_ms_per_frame": round(cpu_s / (frames - 1) * 1000.0, 2) if frames > 1 else None,
         "capture_to_frame_ms": _percentiles(frame_ms),
         "capture_to_event_ms": _percentiles(event_ms),
         "errors": status.errors,
