@@ -35,7 +35,7 @@ from app.device.source import FrameSource
 from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
-from app.live.runtime import Runtime
+from app.live.runtime import Runtime, Snapshot
 
 log = logging.getLogger("pointbot.server")
 
@@ -82,6 +82,13 @@ def build_app(
     runtime = Runtime(
         config, source, link, source_name=name, recordings=RecordingManager(recordings_dir)
     )
+    frame_processed = getattr(source, "frame_processed", None)
+    if callable(frame_processed):  # camera sources measure capture -> event latency
+
+        def measure_latency(snapshot: Snapshot) -> None:
+            frame_processed(snapshot.frame)
+
+        runtime.add_frame_hook(measure_latency)
     if isinstance(source, DemoSource):
         demo = source
         runtime.on_config(lambda new, _origin: demo.set_config(new))

@@ -1,7 +1,7 @@
 """``pointbot record``, ``convert`` and ``send``: moving skeleton frames between sources and files.
 
-- ``record`` writes any source (synthetic, a scenario, a replay, the Azure Kinect) to a durable
-  JSONL file;
+- ``record`` writes any source (synthetic, a scenario, a replay, the Azure Kinect, a webcam or
+  video file, a RealSense) to a durable JSONL file;
 - ``convert`` turns NTU RGB+D ``.skeleton`` files (or JSONL in another joint set) into pointbot's
   canonical JSONL;
 - ``send`` streams a recording to a running server's ingest endpoint at its recorded rate, to
@@ -31,6 +31,8 @@ from app.device.source import EndOfStream
 from app.pipeline.skeleton import Frame
 
 err = Console(stderr=True, soft_wrap=True)
+#: Sources that report a missing device in their status instead of raising.
+SENSORS = ("azure-kinect", "webcam", "realsense")
 
 
 def register(app: typer.Typer) -> None:
@@ -46,8 +48,8 @@ def record(
         str,
         typer.Option(
             "--source",
-            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect "
-            "(see pointbot serve for ingest).",
+            help="synthetic, scenario[:NAME], replay:FILE (or a path), azure-kinect, "
+            "webcam[:INDEX|:VIDEO], realsense (see pointbot serve for ingest).",
         ),
     ] = "synthetic",
     seconds: Annotated[
@@ -78,7 +80,7 @@ def record(
     options = common_options(spec.entry, realtime=not fast, noise=noise, seed=seed)
     try:
         src = open_source(name, **{**spec.options, **options})
-    except (ValueError, OSError) as error:
+    except (ValueError, OSError, RuntimeError) as error:
         err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
         raise typer.Exit(2) from None
     first_t: float | None = None
@@ -90,10 +92,13 @@ def record(
                 try:
                     frame = src.read(timeout=0.5)
                 except EndOfStream:
+                    status = src.status()
+                    if name in SENSORS and written == 0 and status.last_error:
+                        raise OSError(status.last_error) from None
                     break
                 if frame is None:
                     status = src.status()
-                    if not status.connected and status.last_error and name == "azure-kinect":
+                    if not status.connected and status.last_error and name in SENSORS:
                         raise OSError(status.last_error)
                     continue
                 first_t = frame.t if first_t is None else first_t

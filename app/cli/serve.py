@@ -26,7 +26,7 @@ def serve(
             "--source",
             help="synthetic (demo: a virtual operator guides the robot until you take over), "
             "synthetic:manual, scenario:NAME, replay:FILE, ingest (POST /api/frames, "
-            "WS /ws/frames), azure-kinect.",
+            "WS /ws/frames), azure-kinect, webcam[:INDEX|:VIDEO], realsense[:SERIAL].",
         ),
     ] = "synthetic",
     file: Annotated[
@@ -75,6 +75,9 @@ def serve(
             viser_port=viser_port,
             recordings_dir=recordings,
         )
+    except FileNotFoundError as error:  # a video or recording that is not there
+        console.print(f"[red]error:[/red] {error}")
+        raise typer.Exit(code=1) from None
     except OSError as error:
         console.print(f"[red]error:[/red] cannot serve on {host}:{port}: {error}")
         raise typer.Exit(code=1) from None

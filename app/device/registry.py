@@ -9,6 +9,8 @@
     replay:FILE          a recording (.jsonl frames or NTU .skeleton); a bare path works too
     ingest               frames pushed to a running server (POST /api/frames, WS /ws/frames)
     azure-kinect         the Azure Kinect body tracker (the ``azure`` extra)
+    webcam[:INDEX|:FILE] MediaPipe Pose on camera INDEX (0) or a video FILE (the ``camera`` extra)
+    realsense[:SERIAL]   MediaPipe Pose with a RealSense's aligned depth (the ``realsense`` extra)
 
 A new source is one :class:`SourceEntry` in :data:`SOURCES`: its name, the class that opens it
 (imported only when opened, so optional extras stay optional), what its argument means and which
@@ -94,6 +96,23 @@ SOURCES: dict[str, SourceEntry] = {
             "azure-kinect",
             "app.device.azure_kinect:AzureKinectSource",
             "the Azure Kinect body tracker (pip install 'pointbot[azure]')",
+        ),
+        SourceEntry(
+            "webcam",
+            "app.device.camera.webcam:WebcamSource",
+            "MediaPipe Pose on a camera or a video file, webcam[:INDEX|:FILE] "
+            "(pip install 'pointbot[camera]')",
+            argument="device",
+            paced=True,
+            serve_options={"loop": True},
+        ),
+        SourceEntry(
+            "realsense",
+            "app.device.camera.realsense:RealSenseSource",
+            "MediaPipe Pose with a RealSense's aligned depth, realsense[:SERIAL] "
+            "(pip install 'pointbot[realsense]')",
+            argument="serial",
+            paced=True,
         ),
     )
 }

@@ -26,6 +26,7 @@ from app.live.runtime import Runtime, Snapshot
 from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 from app.scene.bindings import ConfigBindings, checkbox, dropdown, slider
 from app.scene.gui_pointing import add_criterion_controls, add_sensor_controls
+from app.scene.source_info import source_summary
 
 log = logging.getLogger("pointbot.scene")
 
@@ -262,15 +263,7 @@ class PointbotGui:
         )
         if rec_text != self.record_status.content:
             self.record_status.content = rec_text
-        source_status = rt.source.status()
-        detail = source_status.detail
-        info = f"**{rt.source_name}** · {source_status.frame_rate_hz:.0f} Hz"
-        if detail:
-            shown = ", ".join(
-                f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
-                for k, v in list(detail.items())[:4]
-            )
-            info += f"  \n{shown}"
+        info = source_summary(rt.source_name, rt.source.status())
         if info != self.source_info.content:
             self.source_info.content = info
 

@@ -54,7 +54,7 @@ def test_source_specs() -> None:
     with pytest.raises(ValueError, match="replay needs a file"):
         parse_source_spec("replay")
     with pytest.raises(ValueError, match="unknown source"):
-        parse_source_spec("webcam")
+        parse_source_spec("thermal")
     source = open_source_spec("scenario:walk-in-out", realtime=False)
     assert source.status().name == "scenario:walk-in-out"
 
@@ -296,7 +296,10 @@ def test_one_registry_serves_every_command() -> None:
     from app.live.demo import DemoSource
     from app.robot_sim import Simulation, load_map
 
-    assert grammar() == "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect"
+    assert grammar() == (
+        "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect, webcam[:DEVICE], "
+        "realsense[:SERIAL]"
+    )
     assert parse_source_spec("synthetic:manual") == ("synthetic", {"guided": False})
     assert parse_source_spec("live") == ("synthetic", {"guided": False})  # the older name
     assert resolve("ingest").entry.needs_server and not resolve("replay:x.jsonl").entry.synthetic
@@ -310,4 +313,12 @@ def test_one_registry_serves_every_command() -> None:
     manual = open_source("synthetic", robot=sim, config=config, guided=False, realtime=False)
     assert isinstance(manual, DemoSource) and not manual.guided and manual.mode == "manual"
     assert isinstance(open_source("synthetic", realtime=False), LiveSyntheticSource)
-    assert list(SOURCES) == ["synthetic", "scenario", "replay", "ingest", "azure-kinect"]
+    assert list(SOURCES) == [
+        "synthetic",
+        "scenario",
+        "replay",
+        "ingest",
+        "azure-kinect",
+        "webcam",
+        "realsense",
+    ]
