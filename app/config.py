@@ -8,6 +8,7 @@ are nothing but named sets of these values (see :data:`PRESETS`).
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any, Literal
 
@@ -219,8 +220,24 @@ class OperatorConfig(_Section):
 
 
 class SensorConfig(_Section):
-    """Where the sensor stands on the map."""
+    """Which sensor this is and where it stands in the map frame (6-DoF).
 
+    The map frame is ROS's REP-103 ``map``: metres, x east, y north, z up from the floor. The
+    defaults are the paper's pose: facing south, 0.9 m above the floor at the map's origin.
+    """
+
+    id: str = Field(
+        "sensor",
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9_\-]+$",
+        description="The sensor's name in events and on the network (letters, digits, _ and -).",
+    )
+    position_m: tuple[float, float, float] = Field(
+        (0.0, 0.0, 0.9),
+        description="The sensor's position in the map frame (m): x east, y north, z height "
+        "above the floor.",
+    )
     yaw_deg: float = Field(
         0.0,
         ge=-360.0,
@@ -228,6 +245,25 @@ class SensorConfig(_Section):
         description="The sensor's rotation on the map (deg, clockwise) "
         "from the paper's pose, facing south with the person facing it.",
     )
+    pitch_deg: float = Field(
+        0.0,
+        ge=-90.0,
+        le=90.0,
+        description="The sensor's tilt (deg); positive = pitched down toward the floor.",
+    )
+    roll_deg: float = Field(
+        0.0,
+        ge=-180.0,
+        le=180.0,
+        description="The sensor's roll about its view axis (deg); positive = clockwise seen "
+        "from behind the sensor.",
+    )
+
+    @model_validator(mode="after")
+    def _finite_position(self) -> SensorConfig:
+        if not all(math.isfinite(v) and abs(v) <= 10000.0 for v in self.position_m):
+            raise ValueError("position_m must be three finite coordinates within 10 km")
+        return self
 
 
 class RobotConfig(_Section):
@@ -381,6 +417,62 @@ class RobotConfig(_Section):
     )
 
 
+class NetworkConfig(_Section):
+    """How this pointbot appears on a zenoh network (see docs/interop.md)."""
+
+    site: str = Field(
+        "site",
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9_\-]+$",
+        description="The site's name, the second part of every key expression.",
+    )
+    robot_id: str = Field(
+        "robot",
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9_\-]+$",
+        description="The robot this pointbot drives (key pointbot/<site>/robots/<id>/...).",
+    )
+    ros: bool = Field(
+        True,
+        description="Also publish the pointing target (geometry_msgs/PoseStamped) and ray "
+        "(visualization_msgs/Marker) CDR-encoded under ROS-style keys.",
+    )
+    multicast_scouting: bool = Field(
+        False, description="Let zenoh discover peers by UDP multicast (off: endpoints only)."
+    )
+    state_rate_hz: float = Field(
+        10.0, gt=0.0, le=100.0, description="Robot state and drive commands per second."
+    )
+
+
+class HubConfig(_Section):
+    """A hub fusing several sensors' frames in the map frame (``--source zenoh://.../*/frames``)."""
+
+    merge_distance_m: float = Field(
+        0.5,
+        gt=0.0,
+        le=3.0,
+        description="Bodies of different sensors whose torsos (SpineBase..SpineShoulder "
+        "midpoint) are this close on the floor (m) are one person.",
+    )
+    sensor_timeout_s: float = Field(
+        0.5,
+        gt=0.0,
+        le=30.0,
+        description="A sensor silent this long (s) is stalled: its bodies leave the fused "
+        "view, so a gesture only it saw ends and the robot stops.",
+    )
+    tick_hz: float = Field(
+        20.0,
+        gt=0.0,
+        le=200.0,
+        description="Without arriving frames the hub still advances its clock this often, so "
+        "the dead-man rules fire when every sensor falls silent.",
+    )
+
+
 class PointbotConfig(_Section):
     """Every tunable of pointbot, grouped by the part of the system it tunes."""
 
@@ -394,6 +486,20 @@ class PointbotConfig(_Section):
     operator: OperatorConfig = Field(default_factory=OperatorConfig)
     sensor: SensorConfig = Field(default_factory=SensorConfig)
     robot: RobotConfig = Field(default_factory=RobotConfig)
+    network: NetworkConfig = Field(default_factory=NetworkConfig)
+    hub: HubConfig = Field(default_factory=HubConfig)
+    publish: list[str] = Field(
+        default_factory=list,
+        description="Where to publish frames, events and state: zenoh://HOST:PORT endpoints "
+        "(the same as serve --publish).",
+    )
+
+    @model_validator(mode="after")
+    def _publish_urls(self) -> PointbotConfig:
+        for url in self.publish:
+            if not url.startswith("zenoh://"):
+                raise ValueError(f"publish: {url!r} is not a zenoh://HOST:PORT endpoint")
+        return self
 
     def with_preset(self, name: PresetName) -> PointbotConfig:
         """A copy with the preset's values applied over this config's other settings."""

@@ -21,6 +21,7 @@ import logging
 import socket
 import threading
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,6 +32,7 @@ from fastapi import FastAPI
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.device.source import FrameSource, open_source
+from app.interop.hub import attach, is_zenoh, prepare_config
 from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
@@ -65,6 +67,10 @@ def make_source(
         return open_source("scenario", realtime=realtime, loop=True, noise=True, **scene)
     if name == "azure-kinect":
         return open_source("azure-kinect")
+    if is_zenoh(name):  # one sensor or several, fused in the map frame (app.interop.source)
+        from app.interop.source import ZenohFrameSource
+
+        return ZenohFrameSource(name, config)
     raise ValueError(f"unknown source {name!r}; expected one of {', '.join(SERVE_SOURCES)}")
 
 
@@ -79,6 +85,8 @@ def build_app(
 ) -> tuple[FastAPI, Runtime]:
     """The FastAPI app and its (not yet started) runtime, for a source object or name."""
     config = config or PointbotConfig()
+    if is_zenoh(source):
+        config = prepare_config(config)
     link = SimulationLink(config) if robot else None
     if isinstance(source, str):
         name = source
@@ -110,6 +118,7 @@ class RunningServer:
     _uvicorn: uvicorn.Server | None = None
     _thread: threading.Thread | None = None
     _stopped: bool = field(default=False)
+    publishers: list[Any] = field(default_factory=list)
 
     @property
     def api_url(self) -> str:
@@ -137,6 +146,8 @@ class RunningServer:
         if self.scene is not None:
             self.scene.stop(0.5)
         self.runtime.stop(0.5)
+        for publisher in self.publishers:
+            publisher.close()
         self.runtime.recordings.stop()
         if self.viser is not None:
             stopper = threading.Thread(target=self.viser.stop, daemon=True)
@@ -165,11 +176,13 @@ def start_server(
     robot: bool = True,
     realtime: bool = True,
     recordings_dir: str | Path = "recordings",
+    publish: Sequence[str] = (),
 ) -> RunningServer:
     """Starts the pipeline, uvicorn (REST, WebSockets, landing page) and viser (3D view).
 
     ``port=0`` / ``viser_port=0`` pick free ports; ``viser_port=None`` runs without the 3D view
-    (API-only benchmarks). Returns once both servers accept connections. Raises OSError when
+    (API-only benchmarks). ``publish`` adds zenoh endpoints to ``config.publish``
+    (docs/interop.md). Returns once both servers accept connections. Raises OSError when
     ``port`` is taken (uvicorn does not move; viser does, and the real port is reported).
     """
     api, runtime = build_app(
@@ -196,6 +209,7 @@ def start_server(
             api.state.scene_stats = running.scene.stats
         api.state.viser_url = running.viser_url
         api.state.api_url = running.api_url
+        running.publishers = attach(runtime, runtime.source, [*runtime.config.publish, *publish])
         runtime.start()
         if running.scene is not None:
             running.scene.start()

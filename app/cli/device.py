@@ -40,7 +40,9 @@ def register(app: typer.Typer) -> None:
 
 
 def record(
-    out: Annotated[Path, typer.Option("--out", help="The JSONL file to write.")],
+    out: Annotated[
+        Path, typer.Option("--out", help="The file to write: .jsonl, or .mcap (with events).")
+    ],
     source: Annotated[
         str,
         typer.Option(
@@ -86,7 +88,7 @@ def record(
     written = 0
     try:
         src.start()
-        with FrameRecorder(out) as recorder:
+        with open_recorder(out) as recorder:
             while True:
                 try:
                     frame = src.read(timeout=0.5)
@@ -129,19 +131,28 @@ def convert(
     fmt: Annotated[
         RecordingFormat, typer.Option("--format", help="Input format; auto goes by extension.")
     ] = "auto",
+    to: Annotated[
+        str | None,
+        typer.Option("--to", help="With --out-dir: the output suffix, .jsonl (default) or .mcap."),
+    ] = None,
 ) -> None:
-    """Converts recordings into pointbot's canonical JSONL (Kinect v2 joints, metres)."""
+    """Converts recordings into pointbot's canonical JSONL (Kinect v2 joints, metres) or MCAP.
+
+    The output format goes by the suffix of --out (``.mcap``: frames, the recognizer's events
+    and the pointing pose and ray as ROS 2 messages; otherwise JSONL).
+    """
     if out is not None and len(inputs) != 1:
         raise typer.BadParameter("--out takes one input; use --out-dir for several")
     failed = False
+    suffix = to if to is None or to.startswith(".") else f".{to}"
     for path in inputs:
-        target = out or (out_dir or path.parent) / (path.stem + ".jsonl")
+        target = out or (out_dir or path.parent) / (path.stem + (suffix or ".jsonl"))
         if target.resolve() == path.resolve():
             err.print(f"[red]error:[/red] {escape(str(path))}: output would overwrite the input")
             failed = True
             continue
         try:
-            with FrameRecorder(target, fsync_interval_s=None) as recorder:
+            with open_recorder(target, fsync_interval_s=None) as recorder:
                 for frame in read_recording(path, fmt, on_warning=_warn):
                     recorder.write(frame)
         except (FrameFormatError, OSError, ValueError) as error:
@@ -152,6 +163,39 @@ def convert(
         err.print(f"{path} -> {target}: {recorder.frames} frames")
     if failed:
         raise typer.Exit(2)
+
+
+def open_recorder(path: Path, fsync_interval_s: float | None = 1.0) -> Any:
+    """A frame recorder by suffix: MCAP (frames, events and ROS 2 pointing) or JSONL."""
+    if path.suffix.lower() == ".mcap":
+        from app.device.mcap_recording import McapRecorder
+        from app.pipeline.recognizer import Recognizer
+
+        return AnnotatedRecorder(McapRecorder(path), Recognizer())
+    return FrameRecorder(path, fsync_interval_s=fsync_interval_s)
+
+
+class AnnotatedRecorder:
+    """An MCAP recorder that also writes the events the recognizer finds in the frames."""
+
+    def __init__(self, recorder: Any, recognizer: Any) -> None:
+        self.recorder = recorder
+        self.recognizer = recognizer
+
+    @property
+    def frames(self) -> int:
+        return self.recorder.frames
+
+    def write(self, frame: Frame) -> None:
+        self.recorder.write(frame)
+        for event in self.recognizer.process(frame):
+            self.recorder.write_event(event)
+
+    def __enter__(self) -> AnnotatedRecorder:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.recorder.close()
 
 
 def _warn(message: str) -> None:

@@ -25,7 +25,8 @@ def serve(
             "--source",
             help="synthetic (demo: a virtual operator guides the robot), replay (--file), "
             "ingest (POST /api/frames, WS /ws/frames), azure-kinect; also live (the "
-            "interactive synthetic person) and scenario.",
+            "interactive synthetic person) and scenario; zenoh://HOST:PORT/pointbot/SITE/"
+            "SENSOR/frames (a wildcard * fuses several sensors: the hub).",
         ),
     ] = "synthetic",
     file: Annotated[
@@ -49,12 +50,21 @@ def serve(
     recordings: Annotated[
         Path, typer.Option("--recordings", help="Directory for recordings started in the app.")
     ] = Path("recordings"),
+    publish: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--publish",
+            help="Publish frames, events and state on zenoh://HOST:PORT (repeatable; adds to "
+            "the config's publish list).",
+        ),
+    ] = None,
+    view: Annotated[bool, typer.Option("--view/--no-view", help="Serve the viser 3D view.")] = True,
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
     from app.server import SERVE_SOURCES, start_server
 
     console = Console(stderr=True)
-    if source not in SERVE_SOURCES:
+    if source not in SERVE_SOURCES and not source.startswith("zenoh://"):
         raise typer.BadParameter(
             f"unknown source {source!r}; expected one of {', '.join(SERVE_SOURCES)}",
             param_hint="--source",
@@ -68,7 +78,8 @@ def serve(
             source,
             host=host,
             port=port,
-            viser_port=viser_port,
+            viser_port=viser_port if view else None,
+            publish=publish or (),
             file=scenario if source == "scenario" else file,
             recordings_dir=recordings,
         )
@@ -91,6 +102,9 @@ def serve(
     )
     print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
     print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
+    for publisher in server.publishers:
+        status = publisher.status()
+        print(f"pointbot {source}: zenoh                 {status['endpoint']}", flush=True)
     print("Ctrl-C stops.", flush=True)
     try:
         while not stop.wait(0.5):

@@ -1,4 +1,4 @@
-"""Opening recordings by format: pointbot JSONL frames or NTU RGB+D ``.skeleton`` files.
+"""Opening recordings by format: pointbot JSONL frames, MCAP, or NTU RGB+D ``.skeleton`` files.
 
 One entry point, :func:`read_recording`, so ``detect``, replay sources and evaluations all accept
 the same files and pick the reader the same way (by extension unless told).
@@ -14,12 +14,13 @@ from app.device.frame_format import read_frames
 from app.device.ntu import read_ntu
 from app.pipeline.skeleton import Frame
 
-RecordingFormat = Literal["auto", "jsonl", "ntu"]
+RecordingFormat = Literal["auto", "jsonl", "ntu", "mcap"]
 RECORDING_SUFFIXES: dict[str, RecordingFormat] = {
     ".jsonl": "jsonl",
     ".ndjson": "jsonl",
     ".json": "jsonl",
     ".skeleton": "ntu",
+    ".mcap": "mcap",
 }
 
 
@@ -43,6 +44,11 @@ def read_recording(
     on_warning: Callable[[str], None] | None = None,
 ) -> Iterator[Frame]:
     """Frames of a recording, lazily; errors are ``FrameFormatError`` naming file and line."""
-    if recording_format(path, fmt) == "ntu":
+    kind = recording_format(path, fmt)
+    if kind == "ntu":
         return read_ntu(path)
+    if kind == "mcap":
+        from app.device.mcap_recording import read_mcap_frames
+
+        return read_mcap_frames(path)
     return read_frames(path, on_warning=on_warning)

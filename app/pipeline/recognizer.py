@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from app.config import PointbotConfig
+from app.pipeline.map_frame import SensorPose, map_fields
 from app.pipeline.one_euro import OneEuroFilter
 from app.pipeline.plausibility import count_tracked, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
@@ -149,7 +150,18 @@ class Recognizer:
                 events.append(_pointing_event(transition, self._operator, t))
         else:
             self._elect(t, frame, events)
+        if events:
+            self._add_map_fields(events)
         return events
+
+    def _add_map_fields(self, events: list[Event]) -> None:
+        """``sensor_id`` and the map-frame ray, heading and floor hit (app.pipeline.map_frame)."""
+        config = self._config
+        pose = SensorPose.from_config(config.sensor)
+        for event in events:
+            track = self._tracks.get(str(event.get("body_id")))
+            joints = track.joints if track is not None else None
+            event.update(map_fields(event, pose, joints, config.detection.ray_method))
 
     def state(self) -> RecognizerState:
         """A snapshot for views; computed on demand, so it costs nothing when nobody looks."""

@@ -65,7 +65,13 @@ def test_pointing_event_contents() -> None:
     frames = hold_sequence(lambda t: skeleton(right=(90.0, 90.0), left_hand_y=HEAD_Y + 0.3), 2.0)
     events = run(frames, "robust")
     assert [e["type"] for e in events] == ["operator_changed", "pointing_started"]
-    assert events[0] == {"type": "operator_changed", "t": 1.0, "body_id": "1", "previous": None}
+    assert events[0] == {
+        "type": "operator_changed",
+        "t": 1.0,
+        "body_id": "1",
+        "previous": None,
+        "sensor_id": "sensor",
+    }
     started = events[1]
     assert set(started) == {
         "type",
@@ -77,8 +83,19 @@ def test_pointing_event_contents() -> None:
         "compass",
         "speed",
         "detection_s",
+        "sensor_id",
+        "map_ray",
+        "map_floor_hit",
+        "map_direction",
+        "map_heading_deg",
     }
     assert started["compass"] == "E"
+    # The arm is horizontal: the ray runs east at shoulder height and never meets the floor.
+    assert started["map_heading_deg"] == pytest.approx(90.0, abs=1e-3)
+    assert started["map_direction"] == pytest.approx([1.0, 0.0], abs=1e-5)
+    assert started["map_ray"]["direction"] == pytest.approx([1.0, 0.0, 0.0], abs=1e-5)
+    assert started["map_ray"]["origin"][2] == pytest.approx(0.9 + 1.40, abs=1e-4)
+    assert started["map_floor_hit"] == []
     assert started["speed"] == pytest.approx(3.25)
     assert started["t"] == pytest.approx(1.0)
     assert started["detection_s"] == pytest.approx(1.0)
@@ -225,6 +242,7 @@ def test_body_leaving_view_ends_gesture_and_releases_operator() -> None:
         "t": events[4]["t"],
         "body_id": None,
         "previous": "1",
+        "sensor_id": "sensor",
     }
     assert events[4]["t"] - frames[len(frames) - 91].t == pytest.approx(2.0, abs=1 / RATE + 1e-9)
 

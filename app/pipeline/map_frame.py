@@ -1,0 +1,188 @@
+"""The shared map frame: where a sensor stands, and its skeletons, rays and events in map terms.
+
+Every sensor sees people in its own camera space (Kinect v2: X to the sensor's left, Y up, Z
+along its view). With several sensors and robots, directions only compare in one frame: the
+map, ROS's REP-103 ``map`` convention (metres, x east, y north, z up, the floor at z = 0). A
+:class:`SensorPose` (position plus yaw, pitch and roll, from ``SensorConfig``) turns camera
+points into map points; :func:`map_fields` adds the map-frame view of a pointing event.
+
+The hub fuses sensors in the *level frame*: the map expressed in the camera's axes as the
+paper's sensor would see it at the map's origin on the floor (X east, Y up, Z south), so the
+unchanged recognizer runs on fused bodies and its headings are map headings.
+
+Rotations (intrinsic, applied in this order to a sensor in the paper's pose): yaw clockwise
+seen from above, pitch about the sensor's left axis (positive: view tilted down), roll about
+its view axis (positive: clockwise seen from behind the sensor).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from app.config import SensorConfig
+
+#: Camera axes of the paper's pose in the map: X (left) is east, Y (up) is up, Z (view) south.
+CAMERA_TO_MAP_BASE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+#: Map -> level frame (the camera axes of a sensor in the paper's pose, at the map's origin).
+MAP_TO_LEVEL = CAMERA_TO_MAP_BASE.T
+
+
+def _rot_x(deg: float) -> np.ndarray:
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _rot_z(deg: float) -> np.ndarray:
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True, slots=True)
+class SensorPose:
+    """A sensor's 6-DoF pose in the map frame; ``rotation`` maps camera vectors to map vectors."""
+
+    sensor_id: str
+    position: np.ndarray
+    rotation: np.ndarray
+
+    @classmethod
+    def from_config(cls, sensor: SensorConfig) -> SensorPose:
+        return cls.from_angles(
+            sensor.id, sensor.position_m, sensor.yaw_deg, sensor.pitch_deg, sensor.roll_deg
+        )
+
+    @classmethod
+    def from_angles(
+        cls,
+        sensor_id: str,
+        position_m: Sequence[float],
+        yaw_deg: float = 0.0,
+        pitch_deg: float = 0.0,
+        roll_deg: float = 0.0,
+    ) -> SensorPose:
+        # Clockwise yaw seen from above is a negative rotation about the map's up axis; pitch
+        # down is a positive rotation about the camera's X (left), clockwise roll seen from
+        # behind a positive one about its Z (view).
+        rotation = _rot_z(-yaw_deg) @ CAMERA_TO_MAP_BASE @ _rot_x(pitch_deg) @ _rot_z(roll_deg)
+        return cls(sensor_id, np.asarray(position_m, dtype=np.float64), rotation)
+
+    def to_map(self, points: np.ndarray) -> np.ndarray:
+        """Camera-space points ``(..., 3)`` -> map points (NaN stays NaN)."""
+        return points @ self.rotation.T + self.position
+
+    def to_level(self, points: np.ndarray) -> np.ndarray:
+        """Camera points -> the hub's level frame (the map in camera axes, origin on the floor)."""
+        return self.to_map(points) @ MAP_TO_LEVEL.T
+
+    def vector_to_map(self, vector: np.ndarray) -> np.ndarray:
+        return self.rotation @ vector
+
+    def from_map(self, points: np.ndarray) -> np.ndarray:
+        """Map points -> this sensor's camera space (for simulating what a sensor sees)."""
+        return (points - self.position) @ self.rotation
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"id": self.sensor_id, "position_m": [float(v) for v in self.position]}
+
+
+def map_heading_deg(east: float, north: float) -> float:
+    """Heading of a map direction, degrees clockwise from north in [0, 360)."""
+    angle = math.degrees(math.atan2(east, north)) % 360.0
+    return 0.0 if angle >= 360.0 else angle
+
+
+def floor_hit(origin: np.ndarray, direction: np.ndarray, max_range_m: float = 50.0) -> list[float]:
+    """Where a map ray meets the floor (z = 0), or ``[]`` when it does not within range."""
+    if direction[2] >= -1e-9 or origin[2] <= 0.0:
+        return []
+    s = -origin[2] / direction[2]
+    if s > max_range_m:
+        return []
+    hit = origin + s * direction
+    return [round(float(hit[0]), 4), round(float(hit[1]), 4), 0.0]
+
+
+def map_ray(
+    pose: SensorPose, origin: Sequence[float], direction: Sequence[float]
+) -> dict[str, Any] | None:
+    """A camera-space ray (origin point, direction) as map-frame fields; None if degenerate."""
+    o = np.asarray(origin, dtype=np.float64)
+    d = np.asarray(direction, dtype=np.float64)
+    if not (np.all(np.isfinite(o)) and np.all(np.isfinite(d))):
+        return None
+    n = float(np.linalg.norm(d))
+    if n < 1e-9:
+        return None
+    mo = pose.to_map(o)
+    md = pose.vector_to_map(d / n)
+    floor_len = math.hypot(md[0], md[1])
+    fields: dict[str, Any] = {
+        "map_ray": {
+            "origin": [round(float(v), 4) for v in mo],
+            "direction": [round(float(v), 5) for v in md],
+        },
+        "map_floor_hit": floor_hit(mo, md),
+    }
+    if floor_len > 1e-9:
+        fields["map_direction"] = [
+            round(float(md[0] / floor_len), 5),
+            round(float(md[1] / floor_len), 5),
+        ]
+        fields["map_heading_deg"] = round(map_heading_deg(md[0], md[1]), 3)
+    return fields
+
+
+#: The joints the ray starts at, per ``detection.ray_method`` and arm.
+RAY_START = {
+    "shoulder-hand": {"left": 4, "right": 8},
+    "elbow-hand": {"left": 5, "right": 9},
+    "head-hand": {"left": 3, "right": 3},
+}
+HAND = {"left": 7, "right": 11}
+
+
+def ray_from_joints(
+    joints: np.ndarray, arm: str, ray_method: str
+) -> tuple[list[float], list[float]] | None:
+    """The camera-space pointing ray (origin, unit direction) of a body's arm, or None."""
+    start = RAY_START.get(ray_method, RAY_START["shoulder-hand"]).get(arm)
+    if start is None:
+        return None
+    a, b = joints[start], joints[HAND[arm]]
+    d = b - a
+    n = float(np.linalg.norm(d))
+    if not math.isfinite(n) or n < 1e-9:
+        return None
+    return a.tolist(), (d / n).tolist()
+
+
+def map_fields(
+    event: dict[str, Any], pose: SensorPose, joints: np.ndarray | None, ray_method: str
+) -> dict[str, Any]:
+    """The map-frame fields of one event: ``sensor_id`` always, the ray for pointing events.
+
+    A ``ray`` the recognizer put in the event (camera space) is used as is; otherwise the ray
+    is rebuilt from the body's joints (the same ones the recognizer judged).
+    """
+    fields: dict[str, Any] = {"sensor_id": pose.sensor_id}
+    if not str(event.get("type", "")).startswith("pointing_"):
+        return fields
+    ray = event.get("ray")
+    if isinstance(ray, dict) and "origin" in ray and "direction" in ray:
+        origin, direction = ray["origin"], ray["direction"]
+    elif joints is not None and event.get("arm") in HAND:
+        found = ray_from_joints(joints, str(event["arm"]), ray_method)
+        if found is None:
+            return fields
+        origin, direction = found
+    else:
+        return fields
+    extra = map_ray(pose, origin, direction)
+    if extra is not None:
+        fields.update(extra)
+    return fields
