@@ -24,6 +24,8 @@ from rich.console import Console
 from rich.markup import escape
 
 from app.device.frame_format import FrameFormatError, encode_frame
+from app.cli.options import ConfigOption, SetOption, build_config
+from app.config import PointbotConfig
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
 from app.device.source import EndOfStream, open_source_spec, parse_source_spec
@@ -61,6 +63,8 @@ def record(
         bool, typer.Option("--noise/--no-noise", help="Synthetic sources: the sensor model.")
     ] = True,
     seed: Annotated[int, typer.Option("--seed", help="Synthetic sources: the random seed.")] = 0,
+    config_file: ConfigOption = None,
+    overrides: SetOption = None,
 ) -> None:
     """Records a source to JSONL until it ends, --seconds/--frames are reached, or Ctrl-C."""
     try:
@@ -88,7 +92,7 @@ def record(
     written = 0
     try:
         src.start()
-        with open_recorder(out) as recorder:
+        with open_recorder(out, config=build_config(config_file, None, overrides)) as recorder:
             while True:
                 try:
                     frame = src.read(timeout=0.5)
@@ -135,6 +139,8 @@ def convert(
         str | None,
         typer.Option("--to", help="With --out-dir: the output suffix, .jsonl (default) or .mcap."),
     ] = None,
+    config_file: ConfigOption = None,
+    overrides: SetOption = None,
 ) -> None:
     """Converts recordings into pointbot's canonical JSONL (Kinect v2 joints, metres) or MCAP.
 
@@ -143,6 +149,7 @@ def convert(
     """
     if out is not None and len(inputs) != 1:
         raise typer.BadParameter("--out takes one input; use --out-dir for several")
+    config = build_config(config_file, None, overrides)
     failed = False
     suffix = to if to is None or to.startswith(".") else f".{to}"
     for path in inputs:
@@ -152,7 +159,7 @@ def convert(
             failed = True
             continue
         try:
-            with open_recorder(target, fsync_interval_s=None) as recorder:
+            with open_recorder(target, fsync_interval_s=None, config=config) as recorder:
                 for frame in read_recording(path, fmt, on_warning=_warn):
                     recorder.write(frame)
         except (FrameFormatError, OSError, ValueError) as error:
@@ -165,13 +172,16 @@ def convert(
         raise typer.Exit(2)
 
 
-def open_recorder(path: Path, fsync_interval_s: float | None = 1.0) -> Any:
-    """A frame recorder by suffix: MCAP (frames, events and ROS 2 pointing) or JSONL."""
+def open_recorder(
+    path: Path, fsync_interval_s: float | None = 1.0, config: PointbotConfig | None = None
+) -> Any:
+    """A frame recorder by suffix: MCAP (frames, the events the recognizer finds with
+    ``config``, incl. its sensor pose, and the ROS 2 pointing messages) or JSONL."""
     if path.suffix.lower() == ".mcap":
         from app.device.mcap_recording import McapRecorder
         from app.pipeline.recognizer import Recognizer
 
-        return AnnotatedRecorder(McapRecorder(path), Recognizer())
+        return AnnotatedRecorder(McapRecorder(path), Recognizer(config))
     return FrameRecorder(path, fsync_interval_s=fsync_interval_s)
 
 

@@ -89,7 +89,7 @@ def _ns(t: float) -> int:
 class McapRecorder:
     """Writes frames (and optionally events) to an MCAP file; a context manager."""
 
-    def __init__(self, path: str | Path, chunk_size: int = 256 * 1024) -> None:
+    def __init__(self, path: str | Path, chunk_size: int = 64 * 1024) -> None:
         from mcap.writer import CompressionType, Writer
 
         from app.interop.ros import (
@@ -182,7 +182,9 @@ def read_mcap_frames(path: str | Path) -> Iterator[Frame]:
         index = 0
         last_t: float | None = None
         try:
-            for _schema, channel, message in reader.iter_messages(topics=[FRAMES_TOPIC]):
+            for _schema, channel, message in reader.iter_messages(
+                topics=[FRAMES_TOPIC], log_time_order=False
+            ):
                 index += 1
                 where = f"{name}: {channel.topic} message {index}"
                 try:
