@@ -23,9 +23,9 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from app.device.frame_format import FrameFormatError, encode_frame
 from app.cli.options import ConfigOption, SetOption, build_config
 from app.config import PointbotConfig
+from app.device.frame_format import FrameFormatError, encode_frame
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
 from app.device.source import EndOfStream, open_source_spec, parse_source_spec

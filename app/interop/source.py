@@ -158,6 +158,7 @@ class ZenohFrameSource:
             name=self.name,
             connected=self._session is not None,
             running=self._session is not None,
+            finished=False,
             frame_rate_hz=round(self._rate.rate_hz, 3),
             frames=self._frames,
             frames_dropped=self._dropped,

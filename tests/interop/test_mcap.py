@@ -106,5 +106,5 @@ def test_record_writes_mcap_by_suffix_and_a_cut_file_keeps_its_chunks(tmp_path: 
     assert [f.t for f in survived] == [f.t for f in frames[: len(survived)]]
     garbage = tmp_path / "bad.mcap"
     garbage.write_bytes(b"not an mcap file at all")
-    with pytest.raises(FrameFormatError, match="bad.mcap"):
+    with pytest.raises(FrameFormatError, match=r"bad\.mcap"):
         list(read_recording(garbage))
