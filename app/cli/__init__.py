@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from app.cli import bench, detect, device, evaluate, serve, sim
+from app.cli import bench, detect, device, evaluate, robot, serve, sim
 
 app = typer.Typer(
     name="pointbot",
@@ -20,7 +20,7 @@ def _root() -> None:
     """Steer a robot by pointing: recognise 3D pointing gestures from body skeletons."""
 
 
-for module in (detect, device, sim, serve, evaluate, bench):
+for module in (detect, device, sim, serve, robot, evaluate, bench):
     module.register(app)
 
 
