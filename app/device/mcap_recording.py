@@ -142,7 +142,10 @@ class McapRecorder:
         self._add("frames", frame.t, orjson.dumps(frame_to_obj(frame)))
         self.frames += 1
 
-    def write_event(self, event: dict[str, Any]) -> None:
+    def write_event(self, event: Any) -> None:
+        """Appends one event (a typed event, or its wire dict) and its ROS 2 pointing messages."""
+        if hasattr(event, "to_json"):
+            event = event.to_json()
         t = float(event.get("t") or 0.0)
         self._add("events", t, orjson.dumps(event, option=orjson.OPT_SERIALIZE_NUMPY))
         self.events += 1

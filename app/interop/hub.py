@@ -14,6 +14,7 @@ from typing import Any
 from app.config import PointbotConfig
 from app.device.source import FrameSource
 from app.live.runtime import Runtime, Snapshot
+from app.pipeline.events import SensorResumed, SensorStalled
 
 #: The sensor id a zenoh consumer publishes under unless its config names one.
 HUB_ID = "hub"
@@ -39,6 +40,13 @@ def prepare_config(config: PointbotConfig) -> PointbotConfig:
     )
 
 
+def notice_event(notice: dict[str, Any], t: float | None) -> SensorStalled | SensorResumed:
+    """A source notice as its typed event."""
+    if notice["type"] == "sensor_stalled":
+        return SensorStalled(t=t, sensor_id=notice["sensor_id"], silent_s=notice.get("silent_s"))
+    return SensorResumed(t=t, sensor_id=notice["sensor_id"])
+
+
 def attach(runtime: Runtime, source: FrameSource, publish: Sequence[str]) -> list[Any]:
     """Hub notices onto the bus, and the publishers; returns the publishers (to close)."""
     from app.interop.source import ZenohFrameSource
@@ -48,7 +56,7 @@ def attach(runtime: Runtime, source: FrameSource, publish: Sequence[str]) -> lis
 
         def notices(snapshot: Snapshot) -> None:
             for notice in hub_source.drain_notices():
-                runtime.bus.publish({"t": snapshot.t, **notice})
+                runtime.bus.publish(notice_event(notice, snapshot.t))
 
         runtime.add_frame_hook(notices)
         runtime.on_config(lambda new, _origin: hub_source.set_config(new))

@@ -20,6 +20,7 @@ from app.device.frame_format import frame_to_obj
 from app.interop import keys
 from app.interop.endpoints import SESSIONS, parse_endpoint
 from app.interop.ros import PointingMessages
+from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot
 
 log = logging.getLogger("pointbot.interop")
@@ -89,8 +90,9 @@ class ZenohPublisher:
             self._seq += 1
             envelope = keys.frame_envelope(config.sensor, self._seq, frame_to_obj(snapshot.frame))
             self._put("frames", _json(envelope))
-        gesture = snapshot.recognizer.gesture
-        operator = (snapshot.recognizer.operator_id, None if gesture is None else gesture)
+        live = snapshot.recognizer.gesture
+        gesture = None if live is None else live.to_json()
+        operator = (snapshot.recognizer.operator_id, gesture)
         if operator != self._last_operator or now - self._operator_sent >= OPERATOR_HEARTBEAT_S:
             self._last_operator = operator
             self._operator_sent = now
@@ -108,15 +110,16 @@ class ZenohPublisher:
             self._put("robot", _json(robot_state_message(robot, config)))
             self._put("cmd", _json(command_message(robot, config, snapshot.t)))
 
-    def _on_event(self, record: dict[str, Any]) -> None:
+    def _on_event(self, record: EventRecord) -> None:
         if self._closed:
             return
         config = self._config
-        kind = str(record.get("type", "event"))
+        wire = record.to_json()
+        kind = str(wire.get("type", "event"))
         key = keys.event_key(config.network.site, config.sensor.id, kind)
-        self._put_key(key, _json(record), "events")
+        self._put_key(key, _json(wire), "events")
         if config.network.ros and kind in ("pointing_started", "pointing_updated"):
-            messages = self._ros.encode(record)
+            messages = self._ros.encode(wire)
             if messages is not None:
                 self._put_key(self._keys["target"], messages[0], None)
                 self._put_key(self._keys["ray"], messages[1], None)

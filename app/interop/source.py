@@ -67,6 +67,8 @@ class ZenohFrameSource:
 
     def __init__(self, url: str, config: PointbotConfig | None = None) -> None:
         config = config or PointbotConfig()
+        if url.startswith("//"):  # the registry's zenoh:ARGUMENT split
+            url = f"zenoh:{url}"
         self.endpoint = parse_endpoint(
             url, default_mode="listen", default_key=keys.frames_key(config.network.site)
         )
@@ -252,3 +254,8 @@ class ZenohFrameSource:
             notice["silent_s"] = round(now - feed.arrival, 3)
         with self._lock:
             self._notices.append(notice)
+
+
+def open_with_config(config: PointbotConfig | None, _robot: Any, url: str) -> ZenohFrameSource:
+    """The registry's opener when a config is at hand (its site and hub thresholds)."""
+    return ZenohFrameSource(url, config)

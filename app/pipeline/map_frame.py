@@ -18,13 +18,14 @@ its view axis (positive: clockwise seen from behind the sensor).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from app.config import SensorConfig
+from app.pipeline.events import Ray
 
 #: Camera axes of the paper's pose in the map: X (left) is east, Y (up) is up, Z (view) south.
 CAMERA_TO_MAP_BASE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -96,15 +97,17 @@ def map_heading_deg(east: float, north: float) -> float:
     return 0.0 if angle >= 360.0 else angle
 
 
-def floor_hit(origin: np.ndarray, direction: np.ndarray, max_range_m: float = 50.0) -> list[float]:
-    """Where a map ray meets the floor (z = 0), or ``[]`` when it does not within range."""
+def floor_hit(
+    origin: np.ndarray, direction: np.ndarray, max_range_m: float = 50.0
+) -> tuple[float, float, float] | None:
+    """Where a map ray meets the floor (z = 0), or None when it does not within range."""
     if direction[2] >= -1e-9 or origin[2] <= 0.0:
-        return []
+        return None
     s = -origin[2] / direction[2]
     if s > max_range_m:
-        return []
+        return None
     hit = origin + s * direction
-    return [round(float(hit[0]), 4), round(float(hit[1]), 4), 0.0]
+    return round(float(hit[0]), 4), round(float(hit[1]), 4), 0.0
 
 
 def map_ray(
@@ -122,19 +125,26 @@ def map_ray(
     md = pose.vector_to_map(d / n)
     floor_len = math.hypot(md[0], md[1])
     fields: dict[str, Any] = {
-        "map_ray": {
-            "origin": [round(float(v), 4) for v in mo],
-            "direction": [round(float(v), 5) for v in md],
-        },
-        "map_floor_hit": floor_hit(mo, md),
+        "map_ray": Ray(
+            origin=_vector3(round(float(v), 4) for v in mo),
+            direction=_vector3(round(float(v), 5) for v in md),
+        )
     }
+    hit = floor_hit(mo, md)
+    if hit is not None:
+        fields["map_floor_hit"] = hit
     if floor_len > 1e-9:
-        fields["map_direction"] = [
+        fields["map_direction"] = (
             round(float(md[0] / floor_len), 5),
             round(float(md[1] / floor_len), 5),
-        ]
+        )
         fields["map_heading_deg"] = round(map_heading_deg(md[0], md[1]), 3)
     return fields
+
+
+def _vector3(values: Iterable[float]) -> tuple[float, float, float]:
+    x, y, z = values
+    return x, y, z
 
 
 #: The joints the ray starts at, per ``detection.ray_method`` and arm.
@@ -162,9 +172,10 @@ def ray_from_joints(
 
 
 def map_fields(
-    event: dict[str, Any], pose: SensorPose, joints: np.ndarray | None, ray_method: str
+    event: Any, pose: SensorPose, joints: np.ndarray | None, ray_method: str
 ) -> dict[str, Any]:
-    """The map-frame fields of one event: ``sensor_id`` always, the ray for pointing events.
+    """The map-frame fields of one event (its wire fields readable by name, as the typed events
+    and plain dicts both are): ``sensor_id`` always, the ray for pointing events.
 
     A ``ray`` the recognizer put in the event (camera space) is used as is; otherwise the ray
     is rebuilt from the body's joints (the same ones the recognizer judged).

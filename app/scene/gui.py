@@ -24,8 +24,11 @@ from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
+from app.device.interactive import ArmChoice, InteractiveSource
 from app.device.synthetic import ACTION_KINDS
+from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot, nest
+from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")
@@ -215,13 +218,12 @@ class PointbotGui:
         source = self.runtime.source
         with gui.add_folder("Source"):
             self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
-            if not callable(getattr(source, "control", None)):
+            if not isinstance(source, InteractiveSource):
                 return
-            auto = getattr(source, "sim", None) is not None
             mode = gui.add_dropdown(
                 "Operator",
-                ("auto", "manual") if auto else ("manual",),
-                initial_value=getattr(source, "mode", "manual"),
+                ("auto", "manual") if source.guided else ("manual",),
+                initial_value=source.mode,
                 hint="auto: the virtual operator guides the robot; manual: you point.",
             )
             heading = gui.add_slider(
@@ -251,36 +253,36 @@ class PointbotGui:
             )  # fmt: skip
             noise = gui.add_slider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
-                initial_value=float(getattr(source, "noise_level", 1.0)),
+                initial_value=float(source.noise_level),
                 hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
             )  # fmt: skip
-            mode.on_update(lambda _: source.control("mode", mode.value))
-            heading.on_update(lambda _: source.control("heading", heading.value))
-            arm.on_update(lambda _: source.control("arm", arm.value))
-            speed_hand.on_update(lambda _: source.control("speed_hand", speed_hand.value))
-            noise.on_update(lambda _: source.control("noise", noise.value))
+            mode.on_update(lambda _: source.set_mode("auto" if mode.value == "auto" else "manual"))
+            heading.on_update(lambda _: source.set_heading(heading.value))
+            arm.on_update(lambda _: source.set_arm(_arm_choice(arm.value)))
+            speed_hand.on_update(lambda _: source.set_speed_hand(speed_hand.value))
+            noise.on_update(lambda _: source.set_noise(noise.value))
 
             def do_point(_: Any) -> None:
-                source.control("point")
+                source.point()
                 mode.value = "manual"
 
             point.on_click(do_point)
 
             def do_hold(_: Any) -> None:
-                source.control("hold", hold.value)
+                source.hold(hold.value)
                 if hold.value:
                     mode.value = "manual"
 
             hold.on_update(do_hold)
 
             def do_everyday(_: Any) -> None:
-                source.control("action", action.value)
+                source.perform_action(action.value)
                 hold.value = False
                 mode.value = "manual"
 
             do_action.on_click(do_everyday)
-            passer.on_click(lambda _: source.control("passer_by"))
-            ghost.on_click(lambda _: source.control("ghost"))
+            passer.on_click(lambda _: source.add_passer_by())
+            ghost.on_click(lambda _: source.add_ghost())
             self.source_mode = mode
 
     # ---- actions ---------------------------------------------------------------------------
@@ -313,8 +315,8 @@ class PointbotGui:
         operator = rec.operator_id or "none"
         if gesture is not None:
             state = (
-                f"pointing {gesture['arm']} · **{gesture['compass']}** "
-                f"{gesture['heading_deg']:.0f}° · speed {gesture['speed']:.2f} px/s"
+                f"pointing {gesture.arm} · **{gesture.compass}** "
+                f"{gesture.heading_deg:.0f}° · speed {gesture.speed:.2f} px/s"
             )
         else:
             op = next((b for b in rec.bodies if b.is_operator), None)
@@ -340,19 +342,19 @@ class PointbotGui:
 
         robot = snapshot.robot
         if robot is not None:
-            m = robot["metrics"]
-            pose = robot["robot"]
-            cmd = robot.get("command")
-            command = f"{cmd['heading_deg']:.0f}° at {cmd['speed']:.2f} px/s" if cmd else "none"
-            mode = robot.get("controller_state", {}).get("mode", "")
-            done = "**goal reached** · " if robot.get("goal_reached") else ""
-            paused = "**paused** · " if robot.get("paused") else ""
+            m = robot.metrics
+            pose = robot.robot
+            cmd = robot.command
+            command = f"{cmd.heading_deg:.0f}° at {cmd.speed:.2f} px/s" if cmd else "none"
+            mode = robot.controller_state.mode
+            done = "**goal reached** · " if robot.goal_reached else ""
+            paused = "**paused** · " if robot.paused else ""
             rtext = (
-                f"{done}{paused}{robot['controller']} ({mode})  \n"
-                f"pose ({pose['x']:.1f}, {pose['y']:.1f}) px, {pose['heading_deg']:.0f}°, "
-                f"{pose['speed']:.2f} px/s  \ncommand {command}  \n"
-                f"time {m['elapsed_s']:.1f} s · gestures {m['gestures']} · wall hits "
-                f"{m['wall_hits']} · path {m['path_length']:.0f} px · avg {m['avg_speed']:.2f} px/s"
+                f"{done}{paused}{robot.controller} ({mode})  \n"
+                f"pose ({pose.x:.1f}, {pose.y:.1f}) px, {pose.heading_deg:.0f}°, "
+                f"{pose.speed:.2f} px/s  \ncommand {command}  \n"
+                f"time {m.elapsed_s:.1f} s · gestures {m.gestures} · wall hits "
+                f"{m.wall_hits} · path {m.path_length:.0f} px · avg {m.avg_speed:.2f} px/s"
             )
             if rtext != self._robot_text:
                 self.robot_status.content = rtext
@@ -372,8 +374,8 @@ class PointbotGui:
         if rec_text != self.record_status.content:
             self.record_status.content = rec_text
         source_status = rt.source.status()
-        detail = getattr(source_status, "detail", {}) or {}
-        info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
+        detail = source_status.detail
+        info = f"**{rt.source_name}** · {source_status.frame_rate_hz:.0f} Hz"
         if detail:
             shown = ", ".join(
                 f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
@@ -384,17 +386,21 @@ class PointbotGui:
             self.source_info.content = info
 
 
-def _event_line(event: dict[str, Any]) -> str:
-    kind = event.get("type", "?")
-    t = event.get("t")
+def _arm_choice(value: str) -> ArmChoice:
+    return "left" if value == "left" else "right" if value == "right" else "auto"
+
+
+def _event_line(record: EventRecord) -> str:
+    event = record.event
+    t = event.t
     when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
     extra = ""
-    if kind.startswith("pointing_") and "heading_deg" in event:
-        extra = f" {event.get('body_id')} {event['compass']} {event['heading_deg']:.0f}°"
-        if kind == "pointing_ended":
-            extra += f" ({event.get('reason')})"
-    elif kind == "operator_changed":
-        extra = f" → {event.get('body_id')}"
-    elif kind == "config_changed":
-        extra = f" ({event.get('origin')})"
-    return f"`#{event['id']} {when}` {kind}{extra}"
+    if isinstance(event, PointingEvent):
+        extra = f" {event.body_id} {event.compass} {event.heading_deg:.0f}°"
+        if isinstance(event, PointingEnded):
+            extra += f" ({event.reason})"
+    elif isinstance(event, OperatorChanged):
+        extra = f" → {event.body_id}"
+    elif isinstance(event, ConfigChanged):
+        extra = f" ({event.origin})"
+    return f"`#{record.id} {when}` {event.type}{extra}"

@@ -46,7 +46,9 @@ def test_convert_to_mcap_reads_back_every_frame_and_event(tmp_path: Path) -> Non
     assert result.returncode == 0, result.stderr
     frames = list(read_recording(jsonl))
     config = PointbotConfig.load(paths["b-config"])
-    expected_events = [e for _, events in recognize_recording(jsonl, config) for e in events]
+    expected_events = [
+        e.to_json() for _, events in recognize_recording(jsonl, config) for e in events
+    ]
     assert [e["type"] for e in expected_events] == ["operator_changed", "pointing_started"]
 
     with mcap_path.open("rb") as stream:

@@ -10,7 +10,7 @@ pytest.importorskip("zenoh")
 
 from mcap_ros2._dynamic import generate_dynamic
 
-from app.device.source import open_source
+from app.device.registry import open_source
 from app.interop.ros import MARKER, MARKER_DEF, POSE_STAMPED, POSE_STAMPED_DEF
 from app.pipeline.geometry import heading_difference_deg
 from app.server import start_server

@@ -65,7 +65,7 @@ def test_pointing_event_contents() -> None:
     frames = hold_sequence(lambda t: skeleton(right=(90.0, 90.0), left_hand_y=HEAD_Y + 0.3), 2.0)
     events = run(frames, "robust")
     assert [e["type"] for e in events] == ["operator_changed", "pointing_started"]
-    assert events[0] == {
+    assert events[0].to_json() == {
         "type": "operator_changed",
         "t": 1.0,
         "body_id": "1",
@@ -73,7 +73,7 @@ def test_pointing_event_contents() -> None:
         "sensor_id": "sensor",
     }
     started = events[1]
-    assert set(started) == {
+    assert set(started.to_json()) == {
         "type",
         "t",
         "body_id",
@@ -85,7 +85,6 @@ def test_pointing_event_contents() -> None:
         "detection_s",
         "sensor_id",
         "map_ray",
-        "map_floor_hit",
         "map_direction",
         "map_heading_deg",
     }
@@ -95,7 +94,7 @@ def test_pointing_event_contents() -> None:
     assert started["map_direction"] == pytest.approx([1.0, 0.0], abs=1e-5)
     assert started["map_ray"]["direction"] == pytest.approx([1.0, 0.0, 0.0], abs=1e-5)
     assert started["map_ray"]["origin"][2] == pytest.approx(0.9 + 1.40, abs=1e-4)
-    assert started["map_floor_hit"] == []
+    assert "map_floor_hit" not in started.to_json()
     assert started["speed"] == pytest.approx(3.25)
     assert started["t"] == pytest.approx(1.0)
     assert started["detection_s"] == pytest.approx(1.0)
@@ -237,7 +236,7 @@ def test_body_leaving_view_ends_gesture_and_releases_operator() -> None:
         "operator_changed",
     ]
     assert events[2]["reason"] == "body_lost"
-    assert events[4] == {
+    assert events[4].to_json() == {
         "type": "operator_changed",
         "t": events[4]["t"],
         "body_id": None,
