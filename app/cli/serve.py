@@ -101,9 +101,12 @@ def serve(
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     print(f"pointbot {source}: API and landing page  {server.api_url}/", flush=True)
     moved = (
-        f"  (port {viser_port} was taken)" if viser_port and server.viser_port != viser_port else ""
+        f"  (port {viser_port} was taken)"
+        if viser_port and server.viser_port not in (None, viser_port)
+        else ""
     )
-    print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
+    if server.viser_url is not None:
+        print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
     print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
     for publisher in server.publishers:
         status = publisher.status()
