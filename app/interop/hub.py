@@ -1,6 +1,6 @@
 """Wiring zenoh into a running pointbot: the hub's notices and the publishers.
 
-:func:`prepare_config` gives a pointbot that consumes ``zenoh://`` frames its identity pose
+:func:`prepare_config` gives a pointbot that consumes ``zenoh://`` frames the level frame's pose
 (the fused frames are already in the level frame, see :mod:`app.interop.source`);
 :func:`attach` connects the source's ``sensor_stalled`` / ``sensor_resumed`` notices to the event
 bus and starts one :class:`~app.interop.publisher.ZenohPublisher` per endpoint.
@@ -15,6 +15,7 @@ from app.config import PointbotConfig
 from app.device.source import FrameSource
 from app.live.runtime import Runtime, Snapshot
 from app.pipeline.events import SensorResumed, SensorStalled
+from app.pipeline.map_frame import LEVEL_ORIGIN_M
 
 #: The sensor id a zenoh consumer publishes under unless its config names one.
 HUB_ID = "hub"
@@ -25,13 +26,14 @@ def is_zenoh(spec: object) -> bool:
 
 
 def prepare_config(config: PointbotConfig) -> PointbotConfig:
-    """The identity pose at the map's origin (and the id ``hub`` for the default id)."""
+    """The level frame's pose (yaw, pitch, roll 0 at :data:`LEVEL_ORIGIN_M`), and the id ``hub``
+    for the default id: the fused frames are already in that frame."""
     sensor_id = HUB_ID if config.sensor.id == "sensor" else config.sensor.id
     return config.patched(
         {
             "sensor": {
                 "id": sensor_id,
-                "position_m": [0.0, 0.0, 0.0],
+                "position_m": list(LEVEL_ORIGIN_M),
                 "yaw_deg": 0.0,
                 "pitch_deg": 0.0,
                 "roll_deg": 0.0,

@@ -2,10 +2,10 @@
 
 The source subscribes to one sensor's frames or, with a wildcard, to several. Every message
 carries its sensor's id and pose (:mod:`app.interop.keys`), so each sensor's bodies go into the
-level frame (the map in camera axes: X east, Y up, Z south, origin on the floor) and the bodies
+level frame (the map in camera axes: X east, Y up, Z south; app.pipeline.map_frame) and the bodies
 of all fresh sensors are associated and fused into one frame (:mod:`app.interop.fusion`). The
-receiving pointbot's own sensor pose is therefore the identity at the map's origin, and its
-recognizer's headings are map headings.
+receiving pointbot's own sensor pose is therefore the level frame's (``prepare_config`` in
+:mod:`app.interop.hub`), and its recognizer's headings are map headings.
 
 Time: the fused frames carry the hub's clock (seconds since the source started), since sensors'
 clocks are unrelated. A frame is released as soon as a message arrives (queued messages are

@@ -21,7 +21,7 @@ from app.device.synthetic.body_model import (
     forward_kinematics,
     shoulder_position,
 )
-from app.pipeline.map_frame import MAP_TO_LEVEL, SensorPose
+from app.pipeline.map_frame import LEVEL_ORIGIN_M, MAP_TO_LEVEL, SensorPose
 from app.pipeline.skeleton import Body, Frame
 
 MapPoint = tuple[float, float]
@@ -41,20 +41,23 @@ class SitePerson:
     def level_joints(self, t: float) -> np.ndarray:
         shape = BODY_PRESETS[self.shape]
         placement = Placement(
-            x_m=self.east_m, z_m=-self.north_m, facing_deg=self.facing_deg, floor_y_m=0.0
+            x_m=self.east_m,
+            z_m=-self.north_m,
+            facing_deg=self.facing_deg,
+            floor_y_m=-LEVEL_ORIGIN_M[2],
         )
         aim = self.target(t)
         right = None
         if aim is not None:
             shoulder = shoulder_position(shape, placement, "right")
-            goal = np.array([aim[0], 0.0, -aim[1]])
+            goal = np.array([aim[0], -LEVEL_ORIGIN_M[2], -aim[1]])
             d = goal - shoulder
             right = d / np.linalg.norm(d) * shape.arm_reach_m * 0.98
         return forward_kinematics(shape, placement, Pose(right_hand=right))
 
 
 def level_to_map(points: np.ndarray) -> np.ndarray:
-    return points @ MAP_TO_LEVEL
+    return points @ MAP_TO_LEVEL + np.asarray(LEVEL_ORIGIN_M)
 
 
 def sensor_view(

@@ -7,8 +7,8 @@ map, ROS's REP-103 ``map`` convention (metres, x east, y north, z up, the floor 
 points into map points; :func:`map_fields` adds the map-frame view of a pointing event.
 
 The hub fuses sensors in the *level frame*: the map expressed in the camera's axes as the
-paper's sensor would see it at the map's origin on the floor (X east, Y up, Z south), so the
-unchanged recognizer runs on fused bodies and its headings are map headings.
+paper's sensor would see it from the default pose (X east, Y up, Z south, 0.9 m above the map's
+origin), so the unchanged recognizer runs on fused bodies and its headings are map headings.
 
 Rotations (intrinsic, applied in this order to a sensor in the paper's pose): yaw clockwise
 seen from above, pitch about the sensor's left axis (positive: view tilted down), roll about
@@ -29,8 +29,11 @@ from app.pipeline.events import Ray
 
 #: Camera axes of the paper's pose in the map: X (left) is east, Y (up) is up, Z (view) south.
 CAMERA_TO_MAP_BASE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
-#: Map -> level frame (the camera axes of a sensor in the paper's pose, at the map's origin).
+#: Map -> level frame rotation (the camera axes of a sensor in the paper's pose).
 MAP_TO_LEVEL = CAMERA_TO_MAP_BASE.T
+#: The level frame's origin in the map: where the default sensor stands (the views draw the
+#: floor this far below a sensor), so fused bodies stand on the views' floor.
+LEVEL_ORIGIN_M = (0.0, 0.0, 0.9)
 
 
 def _rot_x(deg: float) -> np.ndarray:
@@ -77,8 +80,9 @@ class SensorPose:
         return points @ self.rotation.T + self.position
 
     def to_level(self, points: np.ndarray) -> np.ndarray:
-        """Camera points -> the hub's level frame (the map in camera axes, origin on the floor)."""
-        return self.to_map(points) @ MAP_TO_LEVEL.T
+        """Camera points -> the hub's level frame: what a sensor in the paper's pose at
+        :data:`LEVEL_ORIGIN_M` would see if it saw everything."""
+        return (self.to_map(points) - np.asarray(LEVEL_ORIGIN_M)) @ MAP_TO_LEVEL.T
 
     def vector_to_map(self, vector: np.ndarray) -> np.ndarray:
         return self.rotation @ vector
