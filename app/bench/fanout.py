@@ -91,6 +91,7 @@ def _free_port() -> int:
 
 def bench_fanout() -> dict[str, Any]:
     from app.interop.source import ZenohFrameSource
+    from app.live.bus import EventRecord
     from app.live.robot_link import SimulationLink
     from app.live.runtime import Runtime
 
@@ -104,7 +105,7 @@ def bench_fanout() -> dict[str, Any]:
     latencies: list[float] = []
     measuring = [False]
 
-    def on_event(record: dict[str, Any]) -> None:
+    def on_event(record: EventRecord) -> None:
         origin = source.last_origin_wall_time
         if measuring[0] and origin is not None and str(record.get("type")).startswith("pointing"):
             latencies.append((record["wall_time"] - origin) * 1000.0)

@@ -22,6 +22,7 @@ from app.interop.endpoints import SESSIONS, parse_endpoint
 from app.interop.ros import PointingMessages
 from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot
+from app.robot_sim.state import RobotState
 
 log = logging.getLogger("pointbot.interop")
 
@@ -178,7 +179,7 @@ class ZenohPublisher:
         SESSIONS.release(self._session)
 
 
-def robot_state_message(robot: dict[str, Any], config: PointbotConfig) -> dict[str, Any]:
+def robot_state_message(robot: RobotState, config: PointbotConfig) -> dict[str, Any]:
     """The robot's state without its (growing) trail and hit list."""
     return {
         "robot_id": config.network.robot_id,
@@ -191,9 +192,7 @@ def robot_state_message(robot: dict[str, Any], config: PointbotConfig) -> dict[s
     }
 
 
-def command_message(
-    robot: dict[str, Any], config: PointbotConfig, t: float | None
-) -> dict[str, Any]:
+def command_message(robot: RobotState, config: PointbotConfig, t: float | None) -> dict[str, Any]:
     """The drive command a separate robot process follows; ``stop`` when there is none."""
     command = robot.get("command")
     paused = bool(robot.get("paused", False))

@@ -83,11 +83,9 @@ class RobotNode:
             message = orjson.loads(sample.payload.to_bytes())
             if not isinstance(message, dict) or not isinstance(message.get("stop"), bool):
                 raise ValueError("a command is an object with a boolean 'stop'")
+            heading, speed = _number(message.get("heading_deg")), _number(message.get("speed"))
             if not message["stop"]:
-                heading, speed = message.get("heading_deg"), message.get("speed")
-                if not all(
-                    isinstance(v, int | float) and math.isfinite(v) for v in (heading, speed)
-                ):
+                if heading is None or speed is None:
                     raise ValueError("a drive command needs finite heading_deg and speed")
                 if not 0 <= speed <= self.config.robot.max_speed:
                     raise ValueError(f"speed {speed} outside 0..{self.config.robot.max_speed}")
@@ -100,8 +98,8 @@ class RobotNode:
             self.commands += 1
             if message["stop"]:
                 self.sim.stop()
-            else:
-                self.sim.command(float(heading), float(speed))  # type: ignore[arg-type]
+            elif heading is not None and speed is not None:
+                self.sim.command(heading, speed)
 
     def _run(self) -> None:
         period = 1.0 / STEP_HZ
@@ -133,3 +131,10 @@ class RobotNode:
             "rejected": self.rejected,
             "deadman_stops": self.deadman_stops,
         }
+
+
+def _number(value: Any) -> float | None:
+    """A finite number from JSON (not a bool), or None."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    return float(value) if math.isfinite(value) else None
