@@ -233,8 +233,10 @@ class SensorConfig(_Section):
         pattern=r"^[A-Za-z0-9_\-]+$",
         description="The sensor's name in events and on the network (letters, digits, _ and -).",
     )
-    position_m: tuple[float, float, float] = Field(
-        (0.0, 0.0, 0.9),
+    position_m: list[float] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.9],
+        min_length=3,
+        max_length=3,
         description="The sensor's position in the map frame (m): x east, y north, z height "
         "above the floor.",
     )

@@ -296,7 +296,13 @@ def test_one_registry_serves_every_command() -> None:
     from app.live.demo import DemoSource
     from app.robot_sim import Simulation, load_map
 
-    assert grammar() == "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect"
+    assert grammar() == (
+        "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect, zenoh:URL"
+    )
+    assert parse_source_spec("zenoh://127.0.0.1:7447/pointbot/lab/*/frames") == (
+        "zenoh",
+        {"url": "//127.0.0.1:7447/pointbot/lab/*/frames"},
+    )
     assert parse_source_spec("synthetic:manual") == ("synthetic", {"guided": False})
     assert parse_source_spec("live") == ("synthetic", {"guided": False})  # the older name
     assert resolve("ingest").entry.needs_server and not resolve("replay:x.jsonl").entry.synthetic
@@ -310,4 +316,4 @@ def test_one_registry_serves_every_command() -> None:
     manual = open_source("synthetic", robot=sim, config=config, guided=False, realtime=False)
     assert isinstance(manual, DemoSource) and not manual.guided and manual.mode == "manual"
     assert isinstance(open_source("synthetic", realtime=False), LiveSyntheticSource)
-    assert list(SOURCES) == ["synthetic", "scenario", "replay", "ingest", "azure-kinect"]
+    assert list(SOURCES) == ["synthetic", "scenario", "replay", "ingest", "azure-kinect", "zenoh"]
