@@ -68,7 +68,8 @@ def record(
     config_file: ConfigOption = None,
     overrides: SetOption = None,
 ) -> None:
-    """Records a source to JSONL until it ends, --seconds/--frames are reached, or Ctrl-C."""
+    """Records a source to JSONL (or MCAP by the suffix) until it ends, --seconds/--frames are
+    reached, or Ctrl-C."""
     try:
         spec = resolve(source)
     except ValueError as error:
@@ -91,7 +92,12 @@ def record(
     written = 0
     try:
         src.start()
-        with open_recorder(out, config=build_config(config_file, None, overrides)) as recorder:
+        config = build_config(config_file, None, overrides)
+        if name == "zenoh":  # fused frames are in the level frame (app.interop.source)
+            from app.interop.hub import prepare_config
+
+            config = prepare_config(config)
+        with open_recorder(out, config=config) as recorder:
             while True:
                 try:
                     frame = src.read(timeout=0.5)

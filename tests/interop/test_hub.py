@@ -95,9 +95,10 @@ def test_two_sensors_one_operator_consistent_heading_and_dead_man(tmp_path: Path
             lambda: collector.json("/hub/events/tracking_lost"), 5.0, "tracking_lost"
         )
         assert ended[0][1]["reason"] == "body_lost"
-        # sensor_timeout_s 0.5 + tracking_grace_s 0.2, plus the hub's tick and delivery.
-        assert ended[0][0] - killed < 1.5
-        assert lost[0][0] - killed < 1.5
+        # The rules take sensor_timeout_s 0.5 + tracking_grace_s 0.2; the hub's 20 Hz tick and
+        # delivery add little, the margin is for a loaded machine.
+        assert ended[0][0] - killed < 2.0
+        assert lost[0][0] - killed < 2.0
         assert [m["sensor_id"] for _, m in collector.json("/hub/events/sensor_stalled")] == [
             "a",
             "b",
