@@ -67,7 +67,7 @@ def site() -> tuple[list[SensorConfig], list[SitePerson]]:
         sensors.append(
             SensorConfig(
                 id=f"s{k + 1}",
-                position_m=(x, y, z),
+                position_m=[x, y, z],
                 yaw_deg=(heading % 360.0) - 180.0,
                 pitch_deg=8.0 + 4.0 * k,
                 roll_deg=0.0,

@@ -29,9 +29,9 @@ def test_events_frames_and_ros_messages_arrive_at_a_subscriber(tmp_path: Path) -
     port = free_port()
     collector = Collector(port, "pointbot/lab/**", mode="listen")
     source = open_source("replay", path=paths["a"], realtime=True, loop=True)
-    server = start_server(
-        sensor_config("a"), source, viser_port=None, publish=[f"zenoh://127.0.0.1:{port}"]
-    )
+    # The endpoint from the config's publish list (serve --publish adds to it).
+    config = sensor_config("a").patched({"publish": [f"zenoh://127.0.0.1:{port}"]})
+    server = start_server(config, source, viser_port=None)
     try:
         started = collector.wait(
             lambda: collector.json("/a/events/pointing_started"), 15.0, "pointing_started"
