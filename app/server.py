@@ -200,6 +200,7 @@ def start_server(
         api.state.viser_url = running.viser_url
         api.state.api_url = running.api_url
         running.publishers = attach(runtime, runtime.source, [*runtime.config.publish, *publish])
+        api.state.publishers = running.publishers
         runtime.start()
         if running.scene is not None:
             running.scene.start()

@@ -37,6 +37,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
     api.state.ws_dropped = 0
     api.state.ws_replies_dropped = 0
     api.state.scene_stats = None
+    api.state.publishers = []
     api.state.ws_closers = set()
     api.state.ws_ingest = set()
     for module in (status, events, config, frames, robot, recordings):

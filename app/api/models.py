@@ -44,6 +44,10 @@ class HealthOut(BaseModel):
     )
     scene: dict[str, Any] | None = Field(description="The viser scene's render counters.")
     viser_url: str | None
+    zenoh: list[dict[str, Any]] = Field(
+        default_factory=list,
+        description="Each zenoh publisher: endpoint, keys, messages sent, errors.",
+    )
 
 
 class GestureOut(BaseModel):

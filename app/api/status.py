@@ -58,6 +58,7 @@ def health(request: Request, runtime: RuntimeDep) -> HealthOut:
         ws_dropped=state.ws_dropped,
         ws_replies_dropped=state.ws_replies_dropped,
         scene=scene_stats,
+        zenoh=[publisher.status() for publisher in state.publishers],
         viser_url=state.viser_url,
     )
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -66,6 +68,11 @@ def test_events_frames_and_ros_messages_arrive_at_a_subscriber(tmp_path: Path) -
         assert robot[-1][1]["robot_id"] == "robot"
         publisher = server.publishers[0].status()
         assert publisher["errors"] == 0 and publisher["sent"]["events"] >= 2
+        with urllib.request.urlopen(f"{server.api_url}/api/health", timeout=5) as response:
+            health = json.load(response)
+        assert health["zenoh"][0]["endpoint"] == f"zenoh://127.0.0.1:{port}?connect"
+        assert health["zenoh"][0]["keys"]["frames"] == "pointbot/lab/a/frames"
+        assert health["zenoh"][0]["sent"]["frames"] >= 30
     finally:
         server.stop()
         collector.close()
