@@ -72,8 +72,9 @@ def test_00_reads_a_given_recording_and_prints_the_wire_json(tmp_path: Path) -> 
     assert len(started) == 7 and started[0]["compass"] == "N"
     assert set(started[0]) == {
         "type", "t", "body_id", "arm", "direction", "heading_deg", "compass", "speed",
-        "detection_s",
+        "detection_s", "sensor_id", "map_heading_deg", "map_direction", "map_ray",
     }  # fmt: skip
+    assert started[0]["sensor_id"] == "sensor"
 
 
 def test_01_prints_the_events_of_a_running_server(tmp_path: Path) -> None:
