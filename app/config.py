@@ -8,12 +8,14 @@ are nothing but named sets of these values (see :data:`PRESETS`).
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
 from app.config_section import Section as _Section
+from app.network_config import HubConfig, NetworkConfig
 from app.robot_config import RobotConfig
 
 RayMethod = Literal["shoulder-hand", "head-hand", "elbow-hand"]
@@ -311,8 +313,26 @@ class OperatorConfig(_Section):
 
 
 class SensorConfig(_Section):
-    """Where the sensor stands on the map, and how it is tilted."""
+    """Which sensor this is, where it stands in the map frame and how it is tilted (6-DoF).
 
+    The map frame is ROS's REP-103 ``map``: metres, x east, y north, z up from the floor. The
+    defaults are the paper's pose: facing south, 0.9 m above the floor at the map's origin.
+    """
+
+    id: str = Field(
+        default="sensor",
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9_\-]+$",
+        description="The sensor's name in events and on the network (letters, digits, _ and -).",
+    )
+    position_m: list[float] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.9],
+        min_length=3,
+        max_length=3,
+        description="The sensor's position in the map frame (m): x east, y north, z height "
+        "above the floor.",
+    )
     yaw_deg: float = Field(
         default=0.0,
         ge=-360.0,
@@ -340,6 +360,12 @@ class SensorConfig(_Section):
         "0.3 s of evidence), 'config' uses pitch_deg/roll_deg, 'off' judges camera space as is.",
     )
 
+    @model_validator(mode="after")
+    def _finite_position(self) -> SensorConfig:
+        if not all(math.isfinite(v) and abs(v) <= 10000.0 for v in self.position_m):
+            raise ValueError("position_m must be three finite coordinates within 10 km")
+        return self
+
 
 class PointbotConfig(_Section):
     """Every tunable of pointbot, grouped by the part of the system it tunes."""
@@ -354,6 +380,20 @@ class PointbotConfig(_Section):
     operator: OperatorConfig = Field(default_factory=OperatorConfig)
     sensor: SensorConfig = Field(default_factory=SensorConfig)
     robot: RobotConfig = Field(default_factory=RobotConfig)
+    network: NetworkConfig = Field(default_factory=NetworkConfig)
+    hub: HubConfig = Field(default_factory=HubConfig)
+    publish: list[str] = Field(
+        default_factory=list,
+        description="Where to publish frames, events and state: zenoh://HOST:PORT endpoints "
+        "(the same as serve --publish).",
+    )
+
+    @model_validator(mode="after")
+    def _publish_urls(self) -> PointbotConfig:
+        for url in self.publish:
+            if not url.startswith("zenoh://"):
+                raise ValueError(f"publish: {url!r} is not a zenoh://HOST:PORT endpoint")
+        return self
 
     def with_preset(self, name: PresetName) -> PointbotConfig:
         """A copy with the preset's values applied over this config's other settings."""

@@ -20,6 +20,7 @@ BENCHMARKS: dict[str, str] = {
     "memory": "app.bench.memory:bench_memory",
     "sim": "app.bench.sim:bench_sim",
     "camera": "app.bench.camera:bench_camera",
+    "fanout": "app.bench.fanout:bench_fanout",
 }
 
 

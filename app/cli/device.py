@@ -16,13 +16,15 @@ import urllib.error
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 from urllib.parse import urlparse
 
 import typer
 from rich.console import Console
 from rich.markup import escape
 
+from app.cli.options import ConfigOption, SetOption, build_config
+from app.config import PointbotConfig
 from app.device.frame_format import FrameFormatError, encode_frame
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
@@ -43,7 +45,9 @@ def register(app: typer.Typer) -> None:
 
 
 def record(
-    out: Annotated[Path, typer.Option("--out", help="The JSONL file to write.")],
+    out: Annotated[
+        Path, typer.Option("--out", help="The file to write: .jsonl, or .mcap (with events).")
+    ],
     source: Annotated[
         str,
         typer.Option(
@@ -63,8 +67,11 @@ def record(
         bool, typer.Option("--noise/--no-noise", help="Synthetic sources: the sensor model.")
     ] = True,
     seed: Annotated[int, typer.Option("--seed", help="Synthetic sources: the random seed.")] = 0,
+    config_file: ConfigOption = None,
+    overrides: SetOption = None,
 ) -> None:
-    """Records a source to JSONL until it ends, --seconds/--frames are reached, or Ctrl-C."""
+    """Records a source to JSONL (or MCAP by the suffix) until it ends, --seconds/--frames are
+    reached, or Ctrl-C."""
     try:
         spec = resolve(source)
     except ValueError as error:
@@ -87,7 +94,12 @@ def record(
     written = 0
     try:
         src.start()
-        with FrameRecorder(out) as recorder:
+        config = build_config(config_file, None, overrides)
+        if name == "zenoh":  # fused frames are in the level frame (app.interop.source)
+            from app.interop.hub import prepare_config
+
+            config = prepare_config(config)
+        with open_recorder(out, config=config) as recorder:
             while True:
                 try:
                     frame = src.read(timeout=0.5)
@@ -133,19 +145,31 @@ def convert(
     fmt: Annotated[
         RecordingFormat, typer.Option("--format", help="Input format; auto goes by extension.")
     ] = "auto",
+    to: Annotated[
+        str | None,
+        typer.Option("--to", help="With --out-dir: the output suffix, .jsonl (default) or .mcap."),
+    ] = None,
+    config_file: ConfigOption = None,
+    overrides: SetOption = None,
 ) -> None:
-    """Converts recordings into pointbot's canonical JSONL (Kinect v2 joints, metres)."""
+    """Converts recordings into pointbot's canonical JSONL (Kinect v2 joints, metres) or MCAP.
+
+    The output format goes by the suffix of --out (``.mcap``: frames, the recognizer's events
+    and the pointing pose and ray as ROS 2 messages; otherwise JSONL).
+    """
     if out is not None and len(inputs) != 1:
         raise typer.BadParameter("--out takes one input; use --out-dir for several")
+    config = build_config(config_file, None, overrides)
     failed = False
+    suffix = to if to is None or to.startswith(".") else f".{to}"
     for path in inputs:
-        target = out or (out_dir or path.parent) / (path.stem + ".jsonl")
+        target = out or (out_dir or path.parent) / (path.stem + (suffix or ".jsonl"))
         if target.resolve() == path.resolve():
             err.print(f"[red]error:[/red] {escape(str(path))}: output would overwrite the input")
             failed = True
             continue
         try:
-            with FrameRecorder(target, fsync_interval_s=None) as recorder:
+            with open_recorder(target, fsync_interval_s=None, config=config) as recorder:
                 for frame in read_recording(path, fmt, on_warning=_warn):
                     recorder.write(frame)
         except (FrameFormatError, OSError, ValueError) as error:
@@ -156,6 +180,45 @@ def convert(
         err.print(f"{path} -> {target}: {recorder.frames} frames")
     if failed:
         raise typer.Exit(2)
+
+
+def open_recorder(
+    path: Path, fsync_interval_s: float | None = 1.0, config: PointbotConfig | None = None
+) -> Any:
+    """A frame recorder by suffix: MCAP (frames, the events the recognizer finds with
+    ``config``, incl. its sensor pose, and the ROS 2 pointing messages) or JSONL."""
+    if path.suffix.lower() == ".mcap":
+        from app.device.mcap_recording import McapRecorder
+        from app.pipeline.recognizer import Recognizer
+
+        return AnnotatedRecorder(McapRecorder(path), Recognizer(config))
+    return FrameRecorder(path, fsync_interval_s=fsync_interval_s)
+
+
+class AnnotatedRecorder:
+    """An MCAP recorder that also writes the events the recognizer finds in the frames."""
+
+    def __init__(self, recorder: Any, recognizer: Any) -> None:
+        self.recorder = recorder
+        self.recognizer = recognizer
+
+    @property
+    def frames(self) -> int:
+        return self.recorder.frames
+
+    def write(self, frame: Frame) -> None:
+        self.recorder.write(frame)
+        for event in self.recognizer.process(frame):
+            self.recorder.write_event(event)
+
+    def __enter__(self) -> AnnotatedRecorder:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        # A recording that ends mid-gesture closes it, as ``detect`` does on the same file.
+        for event in self.recognizer.finish():
+            self.recorder.write_event(event)
+        self.recorder.close()
 
 
 def _warn(message: str) -> None:

@@ -26,7 +26,9 @@ def serve(
             "--source",
             help="synthetic (demo: a virtual operator guides the robot until you take over), "
             "synthetic:manual, scenario:NAME, replay:FILE, ingest (POST /api/frames, "
-            "WS /ws/frames), azure-kinect, webcam[:INDEX|:VIDEO], realsense[:SERIAL].",
+            "WS /ws/frames), azure-kinect, webcam[:INDEX|:VIDEO], realsense[:SERIAL], "
+            "zenoh://HOST:PORT/pointbot/SITE/SENSOR/frames (a wildcard * fuses several sensors: "
+            "the hub).",
         ),
     ] = "synthetic",
     file: Annotated[
@@ -52,6 +54,15 @@ def serve(
     recordings: Annotated[
         Path, typer.Option("--recordings", help="Directory for recordings started in the app.")
     ] = Path("recordings"),
+    publish: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--publish",
+            help="Publish frames, events and state on zenoh://HOST:PORT (repeatable; adds to "
+            "the config's publish list).",
+        ),
+    ] = None,
+    view: Annotated[bool, typer.Option("--view/--no-view", help="Serve the viser 3D view.")] = True,
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
     from app.server import start_server
@@ -72,7 +83,8 @@ def serve(
             spec,
             host=host,
             port=port,
-            viser_port=viser_port,
+            viser_port=viser_port if view else None,
+            publish=publish or (),
             recordings_dir=recordings,
         )
     except FileNotFoundError as error:  # a video or recording that is not there
@@ -93,10 +105,16 @@ def serve(
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     print(f"pointbot {source}: API and landing page  {server.api_url}/", flush=True)
     moved = (
-        f"  (port {viser_port} was taken)" if viser_port and server.viser_port != viser_port else ""
+        f"  (port {viser_port} was taken)"
+        if viser_port and server.viser_port not in (None, viser_port)
+        else ""
     )
-    print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
+    if server.viser_url is not None:
+        print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
     print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
+    for publisher in server.publishers:
+        status = publisher.status()
+        print(f"pointbot {source}: zenoh                 {status['endpoint']}", flush=True)
     print("Ctrl-C stops.", flush=True)
     try:
         while not stop.wait(0.5):

@@ -11,6 +11,8 @@
     azure-kinect         the Azure Kinect body tracker (the ``azure`` extra)
     webcam[:INDEX|:FILE] MediaPipe Pose on camera INDEX (0) or a video FILE (the ``camera`` extra)
     realsense[:SERIAL]   MediaPipe Pose with a RealSense's aligned depth (the ``realsense`` extra)
+    zenoh://HOST:PORT/KEY  sensors' frames over zenoh, fused in the map frame (the ``zenoh``
+                         extra; docs/interop.md)
 
 A new source is one :class:`SourceEntry` in :data:`SOURCES`: its name, the class that opens it
 (imported only when opened, so optional extras stay optional), what its argument means and which
@@ -113,6 +115,15 @@ SOURCES: dict[str, SourceEntry] = {
             "(pip install 'pointbot[realsense]')",
             argument="serial",
             paced=True,
+        ),
+        SourceEntry(
+            "zenoh",
+            "app.interop.source:ZenohFrameSource",
+            "sensors' frames over zenoh, fused in the map frame "
+            "(zenoh://HOST:PORT/pointbot/SITE/SENSOR/frames; * for several: the hub)",
+            argument="url",
+            argument_required=True,
+            with_robot="app.interop.source:open_with_config",
         ),
     )
 }

@@ -93,7 +93,10 @@ class PointingGesture(WireModel):
 class PointingEvent(WireModel):
     """Common fields of the three pointing events (a gesture of the operator)."""
 
-    _omit_none: ClassVar[frozenset[str]] = frozenset({"elevation_deg", "ray"})
+    _omit_none: ClassVar[frozenset[str]] = frozenset(
+        {"elevation_deg", "ray", "sensor_id", "map_heading_deg", "map_direction", "map_ray",
+         "map_floor_hit"}
+    )  # fmt: skip
 
     type: str
     t: float
@@ -107,6 +110,16 @@ class PointingEvent(WireModel):
     """How long the pose was held before the gesture was recognised (s)."""
     elevation_deg: float | None = None
     ray: Ray | None = None
+    sensor_id: str | None = None
+    """The sensor (``sensor.id``) whose view this is; a hub's own id for fused views."""
+    map_heading_deg: float | None = None
+    """The ray's heading on the map floor, clockwise from north (app.pipeline.map_frame)."""
+    map_direction: tuple[float, float] | None = None
+    """Unit (east, north) floor direction of the ray in the map frame."""
+    map_ray: Ray | None = None
+    """The ray in the map frame (metres; x east, y north, z up from the floor)."""
+    map_floor_hit: Vector3 | None = None
+    """Where the ray meets the floor (z = 0); absent when it does not within 50 m."""
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -136,20 +149,48 @@ class PointingEnded(PointingEvent):
 class OperatorChanged(WireModel):
     """Who steers changed; ``body_id`` None: nobody (the operator left)."""
 
+    _omit_none: ClassVar[frozenset[str]] = frozenset({"sensor_id"})
+
     type: Literal["operator_changed"] = "operator_changed"
     t: float
     body_id: str | None
     previous: str | None
+    sensor_id: str | None = None
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class TrackingLost(WireModel):
     """The operator is out of view for longer than the tracking grace."""
 
+    _omit_none: ClassVar[frozenset[str]] = frozenset({"sensor_id"})
+
     type: Literal["tracking_lost"] = "tracking_lost"
     t: float
     body_id: str
     reason: str = "body_lost"
+    sensor_id: str | None = None
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SensorStalled(WireModel):
+    """A hub stopped hearing from a sensor for ``hub.sensor_timeout_s``: its bodies left the
+    fused view (the dead-man rule: a gesture only it saw ends, the robot stops)."""
+
+    _omit_none: ClassVar[frozenset[str]] = frozenset({"silent_s"})
+
+    type: Literal["sensor_stalled"] = "sensor_stalled"
+    t: float | None
+    sensor_id: str
+    silent_s: float | None = None
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SensorResumed(WireModel):
+    """A stalled sensor's frames arrive at the hub again."""
+
+    type: Literal["sensor_resumed"] = "sensor_resumed"
+    t: float | None
+    sensor_id: str
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -222,6 +263,8 @@ Event = (
     | RobotPaused
     | RobotResumed
     | ConfigChanged
+    | SensorStalled
+    | SensorResumed
 )
 """Every event on the server's bus."""
 
@@ -238,6 +281,8 @@ EVENT_CLASSES: tuple[type[WireModel], ...] = (
     RobotPaused,
     RobotResumed,
     ConfigChanged,
+    SensorStalled,
+    SensorResumed,
 )
 
 EVENT_TYPES: tuple[str, ...] = tuple(
@@ -306,6 +351,8 @@ __all__ = [
     "RobotPaused",
     "RobotReset",
     "RobotResumed",
+    "SensorResumed",
+    "SensorStalled",
     "Side",
     "TrackingLost",
     "Waiting",

@@ -26,6 +26,7 @@ gives the same events.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,6 +44,7 @@ from app.pipeline.events import (
     TrackingLost,
 )
 from app.pipeline.leveling import Leveler, TiltEstimator, spine_of
+from app.pipeline.map_frame import SensorPose, map_fields
 from app.pipeline.one_euro import OneEuroFilter
 from app.pipeline.plausibility import count_tracked, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
@@ -194,7 +196,27 @@ class Recognizer:
                 events.append(_pointing_event(transition, self._operator, t))
         else:
             self._elect(t, frame, events)
+        if events:
+            events = self._with_map_fields(events)
         return events
+
+    def _with_map_fields(self, events: list[Event]) -> list[Event]:
+        """``sensor_id`` and the map-frame ray, heading and floor hit (app.pipeline.map_frame)."""
+        config = self._config
+        sensor = config.sensor
+        # The map pose takes the tilt the skeletons are levelled by (the running estimate when
+        # sensor.level is auto), so a tilted sensor whose config says level still maps right.
+        pitch_deg, roll_deg = self._leveler.angles() or (sensor.pitch_deg, sensor.roll_deg)
+        pose = SensorPose.from_angles(
+            sensor.id, sensor.position_m, sensor.yaw_deg, pitch_deg, roll_deg
+        )
+        out: list[Event] = []
+        for event in events:
+            track = self._tracks.get(str(event.get("body_id")))
+            joints = track.joints if track is not None else None
+            fields = map_fields(event, pose, joints, config.detection.ray_method)
+            out.append(dataclasses.replace(event, **fields))
+        return out
 
     def state(self) -> RecognizerState:
         """A snapshot for views; computed on demand, so it costs nothing when nobody looks."""

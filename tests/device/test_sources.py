@@ -298,7 +298,11 @@ def test_one_registry_serves_every_command() -> None:
 
     assert grammar() == (
         "synthetic, scenario[:SCENARIO], replay:PATH, ingest, azure-kinect, webcam[:DEVICE], "
-        "realsense[:SERIAL]"
+        "realsense[:SERIAL], zenoh:URL"
+    )
+    assert parse_source_spec("zenoh://127.0.0.1:7447/pointbot/lab/*/frames") == (
+        "zenoh",
+        {"url": "//127.0.0.1:7447/pointbot/lab/*/frames"},
     )
     assert parse_source_spec("synthetic:manual") == ("synthetic", {"guided": False})
     assert parse_source_spec("live") == ("synthetic", {"guided": False})  # the older name
@@ -321,4 +325,5 @@ def test_one_registry_serves_every_command() -> None:
         "azure-kinect",
         "webcam",
         "realsense",
+        "zenoh",
     ]

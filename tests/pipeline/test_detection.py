@@ -70,6 +70,7 @@ def test_pointing_event_contents() -> None:
         "t": 1.0,
         "body_id": "1",
         "previous": None,
+        "sensor_id": "sensor",
     }
     started = events[1]
     assert set(started.to_json()) == {
@@ -84,12 +85,22 @@ def test_pointing_event_contents() -> None:
         "detection_s",
         "elevation_deg",
         "ray",
+        "sensor_id",
+        "map_ray",
+        "map_direction",
+        "map_heading_deg",
     }
     assert started["elevation_deg"] == pytest.approx(0.0, abs=1e-9)
     # Level sensor: the ray is the shoulder→hand line, from the right shoulder toward +X.
     assert started["ray"]["origin"] == pytest.approx([0.18, SHOULDER_Y, 2.0])
     assert started["ray"]["direction"] == pytest.approx([1.0, 0.0, 0.0], abs=1e-9)
     assert started["compass"] == "E"
+    # The arm is horizontal: the ray runs east at shoulder height and never meets the floor.
+    assert started["map_heading_deg"] == pytest.approx(90.0, abs=1e-3)
+    assert started["map_direction"] == pytest.approx([1.0, 0.0], abs=1e-5)
+    assert started["map_ray"]["direction"] == pytest.approx([1.0, 0.0, 0.0], abs=1e-5)
+    assert started["map_ray"]["origin"][2] == pytest.approx(0.9 + 1.40, abs=1e-4)
+    assert "map_floor_hit" not in started.to_json()
     assert started["speed"] == pytest.approx(3.25)
     assert started["t"] == pytest.approx(1.0)
     assert started["detection_s"] == pytest.approx(1.0)
@@ -236,6 +247,7 @@ def test_body_leaving_view_ends_gesture_and_releases_operator() -> None:
         "t": events[4]["t"],
         "body_id": None,
         "previous": "1",
+        "sensor_id": "sensor",
     }
     assert events[4]["t"] - frames[len(frames) - 91].t == pytest.approx(2.0, abs=1 / RATE + 1e-9)
 
