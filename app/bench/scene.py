@@ -1,19 +1,26 @@
-"""The server's CPU cost of streaming the viser scene at 30 Hz with 6 bodies.
+"""The server's CPU cost of the viser scene at 30 Hz with 6 bodies: nobody watching, and a browser.
 
 A real server (the in-process start helper: pipeline thread, uvicorn, viser, the scene's render
-thread) replays a 6-person recording in real time at 30 Hz. One viser client, in a separate
-process so its decoding is not counted, connects to the viser port and drains every message, as
-a browser tab would. The scene's cost is the server process's CPU time over a measurement
-window *minus* the same server's CPU time without viser over an equal window, divided by the
-window: the share of one core that streaming the scene takes (target under 20 %). The per-thread
-breakdown (from ``/proc/self/task``) shows where it goes: the render thread builds the updates,
-viser's event-loop thread serialises and sends them.
+thread) replays a 6-person recording in real time at 30 Hz, three times over equal windows:
+
+- ``server_cpu_share_without_scene``: no viser at all (the baseline);
+- ``server_cpu_share_no_client``: viser and the scene running, no browser connected;
+- ``server_cpu_share_with_scene``: a real headless Chromium (Debian's, driven by Playwright in a
+  separate process, so the browser's and its driver's work is not counted) showing the 3D view.
+
+Each figure is the server process's CPU time over the window divided by the window: the share
+of one core. ``cpu_share`` is the Chromium run minus the baseline, the cost of streaming the
+scene to a browser (target under 20 %). The browser process counts the WebSocket frames it
+received, so ``client_messages`` and ``client_mb`` show that the stream really flowed. The
+per-thread breakdown (from ``/proc/self/task``) shows where the time goes: the render thread
+builds the updates, viser's event-loop thread serialises and sends them.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -25,26 +32,47 @@ from typing import Any
 
 from app.config import PointbotConfig
 
-#: The viser client: connects with viser's version subprotocol and drains messages until killed.
+CHROMIUM = os.environ.get("POINTBOT_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
+CHROMIUM_FLAGS = (
+    "--headless=new",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+)
+
+#: The browser client: opens the viser page in headless Chromium, counts the WebSocket frames
+#: the page receives, and prints the totals when terminated.
 _CLIENT = textwrap.dedent(
     """
-    import signal, sys
-    from websockets.sync.client import connect
+    import signal, sys, threading
+    from playwright.sync_api import sync_playwright
 
-    def finish(*_):
-        raise SystemExit(0)
+    url, chromium, flags = sys.argv[1], sys.argv[2], sys.argv[3:]
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    counts = [0, 0]
 
-    signal.signal(signal.SIGTERM, finish)
-    url, protocol = sys.argv[1], sys.argv[2]
-    messages = received = 0
-    try:
-        with connect(url, subprotocols=[protocol], max_size=None, open_timeout=10) as ws:
-            print("connected", flush=True)
-            for message in ws:
-                messages += 1
-                received += len(message)
-    finally:
-        print(messages, received, flush=True)
+    def on_frame(payload):
+        counts[0] += 1
+        counts[1] += len(payload)
+
+    def on_socket(ws):
+        ws.on("framereceived", on_frame)
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=chromium, args=flags)
+        page = browser.new_page()
+        page.on("websocket", on_socket)
+        page.goto(url, timeout=120_000)
+        print("connected", flush=True)
+        while not stop.is_set():
+            page.wait_for_timeout(200)
+        print(counts[0], counts[1], flush=True)
+        browser.close()
     """
 )
 
@@ -66,12 +94,12 @@ def _thread_cpu_s() -> dict[str, float]:
 
 
 def _stop_client(client: subprocess.Popen[str] | None) -> tuple[int, int]:
-    """Stops the viser client; returns the (messages, bytes) it received."""
+    """Stops the browser client; returns the (messages, bytes) it received."""
     if client is None:
         return 0, 0
     client.terminate()
     try:
-        out, _ = client.communicate(timeout=5)
+        out, _ = client.communicate(timeout=20)
     except subprocess.TimeoutExpired:
         client.kill()
         return 0, 0
@@ -83,13 +111,13 @@ def _stop_client(client: subprocess.Popen[str] | None) -> tuple[int, int]:
 
 
 def _measure(
-    recording: Path, with_scene: bool, window_s: float, warmup_s: float, tmp: str
+    recording: Path, mode: str, window_s: float, warmup_s: float, tmp: str
 ) -> dict[str, Any]:
-
+    """One window; ``mode`` is ``"base"`` (no viser), ``"no_client"`` or ``"browser"``."""
     # viser prints a banner and a goodbye on stdout; `pointbot bench --json` owns stdout.
     with contextlib.redirect_stdout(sys.stderr):
-        server = _start(recording, with_scene, tmp)
-        return _measure_running(server, with_scene, window_s, warmup_s)
+        server = _start(recording, mode != "base", tmp)
+        return _measure_running(server, mode, window_s, warmup_s)
 
 
 def _start(recording: Path, with_scene: bool, tmp: str) -> Any:
@@ -105,29 +133,36 @@ def _start(recording: Path, with_scene: bool, tmp: str) -> Any:
     )
 
 
-def _measure_running(server: Any, with_scene: bool, window_s: float, warmup_s: float) -> dict:
+def _start_browser(server: Any, timeout_s: float = 90.0) -> subprocess.Popen[str]:
+    """Opens the viser page in headless Chromium and waits until viser counts it as a client."""
+    if not Path(CHROMIUM).exists():
+        raise RuntimeError(f"no Chromium at {CHROMIUM} (set POINTBOT_CHROMIUM)")
+    client = subprocess.Popen(
+        [sys.executable, "-c", _CLIENT, f"http://127.0.0.1:{server.viser_port}", CHROMIUM]
+        + list(CHROMIUM_FLAGS),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert client.stdout is not None
+    if client.stdout.readline().strip() != "connected":
+        client.kill()
+        _, err = client.communicate(timeout=10)
+        raise RuntimeError(f"the browser client failed: {err.strip()[-2000:]}")
+    deadline = time.monotonic() + timeout_s
+    while not server.viser.get_clients():
+        if time.monotonic() > deadline:
+            _stop_client(client)
+            raise RuntimeError("Chromium opened the page but never connected to viser")
+        time.sleep(0.1)
+    return client
+
+
+def _measure_running(server: Any, mode: str, window_s: float, warmup_s: float) -> dict:
     client: subprocess.Popen[str] | None = None
     try:
-        if with_scene:
-            import viser
-
-            client = subprocess.Popen(
-                [
-                    sys.executable,
-                    "-c",
-                    _CLIENT,
-                    f"ws://127.0.0.1:{server.viser_port}",
-                    f"viser-v{viser.__version__}",
-                ],
-                stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE,
-                text=True,
-            )
-            assert client.stdout is not None
-            if client.stdout.readline().strip() != "connected":
-                raise RuntimeError(
-                    f"viser client failed: {client.stderr.read() if client.stderr else ''}"
-                )
+        if mode == "browser":
+            client = _start_browser(server)
         time.sleep(warmup_s)
         scene = server.scene
         rendered_before = scene.rendered if scene is not None else 0
@@ -157,40 +192,51 @@ def _measure_running(server: Any, with_scene: bool, window_s: float, warmup_s: f
         "client_bytes": client_counts[1],
         "skipped": stats.get("skipped", 0),
         "bodies_drawn": stats.get("bodies_drawn", 0),
+        "clients": stats.get("clients", 0),
         "threads_cpu_s": per_thread,
     }
 
 
 def bench_scene(window_s: float = 10.0, warmup_s: float = 2.0, bodies: int = 6) -> dict:
-    """``{"cpu_share", "cpu_ms_per_frame", "rendered_hz", ...}``: the scene's share of a core.
+    """``{"cpu_share", "server_cpu_share_no_client", "rendered_hz", ...}``: shares of a core.
 
-    ``client_messages`` and ``client_mb`` are the viser client's totals over its whole
-    connection (the initial scene included), showing that the stream really flowed.
+    ``client_messages`` and ``client_mb`` are the browser's totals over its whole connection
+    (the initial scene included), showing that the stream really flowed.
     """
     from app.bench.replay import write_recording
 
     with tempfile.TemporaryDirectory(prefix="pointbot-bench-") as tmp:
         recording = Path(tmp) / "six.jsonl"
-        write_recording(recording, seconds=window_s + warmup_s + 5.0, bodies=bodies)
-        base = _measure(recording, False, window_s, warmup_s, tmp)
-        scene = _measure(recording, True, window_s, warmup_s, tmp)
-    extra_cpu = scene["cpu_s"] / scene["wall_s"] - base["cpu_s"] / base["wall_s"]
+        write_recording(recording, seconds=window_s + warmup_s + 30.0, bodies=bodies)
+        base = _measure(recording, "base", window_s, warmup_s, tmp)
+        idle = _measure(recording, "no_client", window_s, warmup_s, tmp)
+        scene = _measure(recording, "browser", window_s, warmup_s, tmp)
+    base_share = base["cpu_s"] / base["wall_s"]
+    extra_cpu = scene["cpu_s"] / scene["wall_s"] - base_share
     rendered_hz = scene["rendered"] / scene["wall_s"]
     return {
         "cpu_share": round(extra_cpu, 4),
         "cpu_ms_per_frame": round(extra_cpu / rendered_hz * 1000.0, 3) if rendered_hz else None,
         "rendered_hz": round(rendered_hz, 2),
+        "rendered_hz_no_client": round(idle["rendered"] / idle["wall_s"], 2),
         "skipped_frames": scene["skipped"],
         "bodies": bodies,
         "bodies_drawn": scene["bodies_drawn"],
+        "client": "headless Chromium",
         "client_messages": scene["client_messages"],
         "client_mb": round(scene["client_bytes"] / 1e6, 3),
         "server_cpu_share_with_scene": round(scene["cpu_s"] / scene["wall_s"], 4),
-        "server_cpu_share_without_scene": round(base["cpu_s"] / base["wall_s"], 4),
-        "threads_cpu_share_with_scene": {
-            name: round(cpu / scene["wall_s"], 4)
-            for name, cpu in sorted(scene["threads_cpu_s"].items(), key=lambda kv: -kv[1])
-        },
+        "server_cpu_share_no_client": round(idle["cpu_s"] / idle["wall_s"], 4),
+        "server_cpu_share_without_scene": round(base_share, 4),
+        "threads_cpu_share_with_scene": _shares(scene),
+        "threads_cpu_share_no_client": _shares(idle),
         "window_s": window_s,
         "load_avg_1min": round(os.getloadavg()[0], 2),  # others on the machine skew timing
+    }
+
+
+def _shares(run: dict[str, Any]) -> dict[str, float]:
+    return {
+        name: round(cpu / run["wall_s"], 4)
+        for name, cpu in sorted(run["threads_cpu_s"].items(), key=lambda kv: -kv[1])
     }

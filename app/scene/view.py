@@ -1,9 +1,13 @@
-"""The viser view: builds the scene and the GUI once, then redraws the latest snapshot per frame.
+"""The viser view: builds the scene and the GUI once, then redraws the latest snapshot.
 
-A render thread waits for the runtime's next snapshot and draws it inside ``server.atomic()``,
-so browsers apply a frame's updates together. It always draws the *latest* snapshot: when
-drawing is slower than the source, frames are skipped (and counted), never queued, so the view
-cannot fall behind the pipeline or slow it down.
+A render thread draws the runtime's latest snapshot inside ``server.atomic()``, so browsers
+apply a frame's updates together. When it draws is up to :class:`~app.scene.schedule.DrawSchedule`:
+only while a browser is connected (nobody watching costs nothing but viser's idle loop), at most
+at the display rate (30 Hz, however fast the source) and only snapshots that changed. Within a
+draw, viser sends nothing for a property set to its current value, so what stands still costs no
+messages. It always draws the *latest* snapshot: frames in between are skipped (and counted),
+never queued, so the view cannot fall behind the pipeline or slow it down. A browser that
+connects gets the current state drawn at once.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from app.scene.bodies import BodiesLayer
 from app.scene.gui import PointbotGui
 from app.scene.hallway import HallwayLayer
 from app.scene.room import RoomLayer
+from app.scene.schedule import DISPLAY_RATE_HZ, DrawSchedule
 from app.scene.topview import TopViewLayer
 
 log = logging.getLogger("pointbot.scene")
@@ -28,7 +33,12 @@ log = logging.getLogger("pointbot.scene")
 class SceneView:
     """Owns the viser server's scene and GUI for one runtime."""
 
-    def __init__(self, server: viser.ViserServer, runtime: Runtime) -> None:
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        runtime: Runtime,
+        max_rate_hz: float = DISPLAY_RATE_HZ,
+    ) -> None:
         self.server = server
         self.runtime = runtime
         server.gui.configure_theme(control_width="medium", dark_mode=False)
@@ -51,6 +61,12 @@ class SceneView:
         self._version = -1
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
+        self.schedule = DrawSchedule(max_rate_hz)
+        # viser also calls this for browsers that connected before it was registered.
+        server.on_client_connect(lambda client: self.schedule.client_connected(client.client_id))
+        server.on_client_disconnect(
+            lambda client: self.schedule.client_disconnected(client.client_id)
+        )
         self.draw(runtime.snapshot)
 
     def start(self) -> None:
@@ -59,6 +75,7 @@ class SceneView:
 
     def stop(self, timeout: float = 1.0) -> None:
         self._stop.set()
+        self.schedule.wake()
         if self._thread is not None:
             self._thread.join(timeout)
 
@@ -66,6 +83,7 @@ class SceneView:
         return {
             "rendered": self.rendered,
             "skipped": self.skipped,
+            "undrawn_no_client": self.schedule.undrawn_no_client,
             "render_ms": round(self.render_ms, 3),
             "render_ms_max": round(self.render_ms_max, 3),
             "errors": self.errors,
@@ -94,14 +112,24 @@ class SceneView:
         self._version = snapshot.version
 
     def _run(self) -> None:
+        schedule = self.schedule
         while not self._stop.is_set():
-            snapshot = self.runtime.wait_snapshot(self._version, 0.25)
-            if snapshot.version == self._version:
-                self._stop.wait(0.02)  # no new frame (or the runtime stopped): don't spin
-                continue
+            if not schedule.wait_for_viewer(0.5):
+                continue  # nobody watching: nothing is drawn
+            if schedule.take_redraw():  # a browser connected: draw the current state now
+                snapshot = self.runtime.snapshot
+                if self._version >= 0:
+                    schedule.count_undrawn(snapshot.version - self._version - 1)
+                self._version = snapshot.version - 1  # what came before was not skipped
+            else:
+                snapshot = self.runtime.wait_snapshot(self._version, 0.25)
+                if snapshot.version == self._version:
+                    continue  # no new frame within the wait (paused source, or stopping)
+            drawn_at = time.monotonic()
             try:
                 self.draw(snapshot)
             except Exception:  # the view must survive anything a frame brings
                 self.errors += 1
                 self._version = snapshot.version
                 log.exception("scene update failed")
+            schedule.pace(self._stop, drawn_at)

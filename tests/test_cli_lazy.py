@@ -1,0 +1,72 @@
+"""The CLI imports a command's module only when that command runs."""
+
+from __future__ import annotations
+
+import inspect
+import subprocess
+import sys
+
+import pytest
+
+from app.cli import COMMANDS, load_commands
+from tests.conftest import REPO_ROOT
+
+_PROBE = """
+import sys
+from typer.testing import CliRunner
+from app.cli import app
+result = CliRunner().invoke(app, sys.argv[1:])
+assert result.exit_code == 0, result.output
+print(result.output)
+print("MODULES", " ".join(sorted(m for m in sys.modules if m.startswith(("app", "numpy")))))
+"""
+
+
+def _modules_after(*args: str) -> tuple[str, set[str]]:
+    out = subprocess.run(
+        [sys.executable, "-c", _PROBE, *args],
+        capture_output=True,
+        text=True,
+        cwd=REPO_ROOT,
+        check=True,
+        env={"TERMINAL_WIDTH": "200", "PATH": "/usr/bin:/bin"},
+    ).stdout
+    help_text, _, modules = out.rpartition("MODULES ")
+    return help_text, set(modules.split())
+
+
+def test_root_help_lists_every_command_without_importing_one() -> None:
+    help_text, modules = _modules_after("--help")
+    for name, (_, line) in COMMANDS.items():
+        assert f"{name}  " in help_text
+        assert line in help_text
+    assert not {m for m in modules if m.startswith("app.cli.") and m != "app.cli.root_help"}
+    assert "numpy" not in modules
+    assert "app.pipeline" not in modules
+
+
+@pytest.mark.parametrize(
+    ("command", "module"), [("detect", "app.cli.detect"), ("eval", "app.cli.evaluate")]
+)
+def test_a_command_imports_its_own_module_only(command: str, module: str) -> None:
+    help_text, modules = _modules_after(command, "--help")
+    assert "Usage:" in help_text and command in help_text
+    cli_modules = {m for m in modules if m.startswith("app.cli.")}
+    others = {mod for mod, _ in COMMANDS.values()} - {module}
+    assert module in cli_modules
+    assert not cli_modules & others
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_listed_help_is_the_commands_own_first_line(name: str) -> None:
+    command = load_commands(COMMANDS[name][0])[name]
+    doc = inspect.cleandoc(command.help or "").split("\n\n")[0].replace("\n", " ")
+    assert doc == COMMANDS[name][1]
+
+
+def test_unknown_command_suggests_the_close_name() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "app", "detec"], capture_output=True, text=True, cwd=REPO_ROOT
+    )
+    assert result.returncode == 2
+    assert "'detect'" in result.stderr
