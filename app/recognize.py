@@ -12,7 +12,6 @@ each other.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +19,7 @@ from typing import TextIO
 
 from app.config import PointbotConfig
 from app.device.recordings import RecordingFormat, read_recording
+from app.jsonio import dumps
 from app.pipeline.recognizer import Event, Recognizer
 from app.pipeline.skeleton import Frame
 
@@ -77,5 +77,5 @@ def write_events(
         summary.bodies.update(b.id for b in frame.bodies)
         for event in events:
             summary.pointing += event["type"] == "pointing_started"
-            out.write(json.dumps({**event, "source": path.name}) + "\n")
+            out.write(dumps({**event, "source": path.name}) + "\n")
     return summary

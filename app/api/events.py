@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import json
 from typing import Any
 
 from fastapi import APIRouter, FastAPI, Query, WebSocket
 
 from app.api.deps import RuntimeDep
 from app.api.models import EventsOut
+from app.jsonio import dumps
 
 #: Events a slow WebSocket client may fall behind before events to it are dropped (and counted).
 WS_QUEUE = 1000
@@ -75,7 +75,7 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
     try:
         if since is not None:
             for record in runtime.bus.since(since, 100_000):
-                await socket.send_text(json.dumps(record))
+                await socket.send_text(dumps(record))
                 sent = record["id"]
         while True:
             record = await queue.get()
@@ -86,7 +86,7 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
                 break
             if record["id"] <= sent:
                 continue
-            await socket.send_text(json.dumps(record))
+            await socket.send_text(dumps(record))
             sent = record["id"]
     except Exception:  # the client went away mid-send: nothing left to do for it
         pass

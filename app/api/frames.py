@@ -27,6 +27,7 @@ from app.device.frame_format import (
     is_header,
     parse_header,
 )
+from app.jsonio import dumps, loads
 from app.live.ingest import IngestError, submit_obj, supports_ingest
 from app.live.runtime import Runtime
 
@@ -131,7 +132,7 @@ async def ws_frames(
             if ack == "none" or (ack == "errors" and "error" not in outcome):
                 continue
             try:
-                replies.put_nowait(json.dumps(outcome))
+                replies.put_nowait(dumps(outcome))
             except asyncio.QueueFull:
                 socket.app.state.ws_replies_dropped += 1
     except (WebSocketDisconnect, RuntimeError):
@@ -159,7 +160,7 @@ def _frame_items(body: bytes, content_type: str) -> list[Item]:
         obj = decode_json(text, "body") if len(text) <= MAX_LINE_BYTES else None
         if obj is None:  # a large batch: the per-line limit does not apply to the whole array
             try:
-                obj = json.loads(text)
+                obj = loads(text)
             except (json.JSONDecodeError, UnicodeDecodeError) as error:
                 raise FrameFormatError("body", f"malformed JSON: {error}") from None
         if isinstance(obj, list):

@@ -24,6 +24,7 @@ import json
 import math
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +37,8 @@ from app.device.joint_sets import (
     target_index,
     to_kinect_v2_space,
 )
-from app.pipeline.skeleton import JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
+from app.jsonio import dumps, loads
+from app.pipeline.skeleton import JOINT_INDEX, JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
 
 FORMAT_NAME = "pointbot-frames"
 FORMAT_VERSION = 1
@@ -109,7 +111,7 @@ def decode_json(text: str | bytes, where: str) -> Any:
     if len(text) > MAX_LINE_BYTES:
         raise FrameFormatError(where, f"line is {len(text)} bytes, over the {MAX_LINE_BYTES} limit")
     try:
-        return json.loads(text)
+        return loads(text)
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
         raise FrameFormatError(where, f"malformed JSON: {error}") from None
 
@@ -155,7 +157,80 @@ def frame_from_obj(obj: Any, where: str = "frame", header: Header = Header()) ->
     return Frame(float(t), parsed)
 
 
+_FAST_BODY_KEYS = frozenset({"id", "joints", "tracking"})
+_NUMBERS = frozenset({float, int})
+_INTS = frozenset({int})
+_LISTS = frozenset({list})
+_NO_TRACKING: dict[str, int] = {}
+
+
+def _fast_body(obj: Any, header: Header) -> Body | None:
+    """A well-formed Kinect v2 body decoded with a few array operations, or ``None``.
+
+    Replays and ingest mostly carry pointbot's own canonical frames, for which the checks of
+    :func:`_body_from_obj` joint by joint cost more than the rest of a replay. This path checks
+    the same rules at once (types by set, shape and finiteness by array) and accepts only what
+    the full validator accepts, building the same arrays; anything else (another joint set, a
+    ``null`` joint, an integer id, any error) returns ``None`` so that the full validator judges
+    it and words the error. A property test checks that both agree on arbitrary input.
+    """
+    if (
+        header.joint_set != "kinect_v2"
+        or type(obj) is not dict
+        or not obj.keys() <= _FAST_BODY_KEYS
+    ):
+        return None
+    body_id = obj.get("id")
+    joints_obj = obj.get("joints")
+    tracking_obj = obj.get("tracking", _NO_TRACKING)
+    if (
+        type(body_id) is not str
+        or not 0 < len(body_id) <= MAX_BODY_ID_CHARS
+        or type(joints_obj) is not dict
+        or type(tracking_obj) is not dict
+    ):
+        return None
+    values = list(joints_obj.values())
+    try:
+        rows = [JOINT_INDEX[name] for name in joints_obj]
+        if not set(map(type, values)) <= _LISTS:
+            return None
+        if not set(map(type, chain.from_iterable(values))) <= _NUMBERS:
+            return None
+        coords = np.array(values, dtype=np.float64) if values else np.empty((0, 3))
+    except (KeyError, TypeError, ValueError, OverflowError):
+        return None
+    if coords.shape != (len(values), 3) or not np.isfinite(coords).all():
+        return None
+    raw = np.full((NUM_JOINTS, 3), np.nan)
+    raw[rows] = coords
+    tracking = np.zeros(NUM_JOINTS, np.int8)
+    tracking[rows] = TRACKED
+    if tracking_obj:
+        states = list(tracking_obj.values())
+        try:
+            named = [JOINT_INDEX[name] for name in tracking_obj]
+        except KeyError:
+            return None
+        if not set(map(type, states)) <= _INTS or min(states) < 0 or max(states) > 2:
+            return None
+        present = tracking[named] != 0  # tracking applies to delivered joints only
+        tracking[np.asarray(named)[present]] = np.asarray(states, dtype=np.int8)[present]
+    joints = to_kinect_v2_space(raw, header.joint_set, header.units)
+    if rows and float(np.abs(joints[rows]).max()) > MAX_ABS_COORD_M:
+        return None
+    return Body(body_id, joints, tracking)
+
+
 def _body_from_obj(obj: Any, where: str, header: Header) -> Body:
+    fast = _fast_body(obj, header)
+    if fast is not None:
+        return fast
+    return _validated_body(obj, where, header)
+
+
+def _validated_body(obj: Any, where: str, header: Header) -> Body:
+    """The full validator: every rule checked joint by joint, each error located and worded."""
     if not isinstance(obj, dict):
         raise FrameFormatError(where, "a body must be a JSON object")
     unknown = set(obj) - {"id", "joints", "tracking"}
@@ -226,20 +301,21 @@ def frame_to_obj(frame: Frame) -> dict[str, Any]:
     """A frame as its JSON object, Kinect v2 names in metres (absent joints left out)."""
     bodies = []
     for body in frame.bodies:
-        present = ~np.isnan(body.joints[:, 0])
-        joints = {JOINT_NAMES[i]: body.joints[i].tolist() for i in np.flatnonzero(present)}
-        tracking = {JOINT_NAMES[i]: int(body.tracking[i]) for i in np.flatnonzero(present)}
+        present = np.flatnonzero(~np.isnan(body.joints[:, 0])).tolist()
+        rows, states = body.joints.tolist(), body.tracking.tolist()
+        joints = {JOINT_NAMES[i]: rows[i] for i in present}
+        tracking = {JOINT_NAMES[i]: states[i] for i in present}
         bodies.append({"id": body.id, "joints": joints, "tracking": tracking})
     return {"t": frame.t, "bodies": bodies}
 
 
 def encode_frame(frame: Frame) -> str:
     """One frame as one JSON line (without the newline); floats round-trip exactly."""
-    return json.dumps(frame_to_obj(frame), separators=(",", ":"))
+    return dumps(frame_to_obj(frame))
 
 
 def encode_header(header: Header = Header()) -> str:
-    return json.dumps(header.to_obj(), separators=(",", ":"))
+    return dumps(header.to_obj())
 
 
 def iter_frames(
