@@ -24,12 +24,18 @@ import json
 import math
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
-from itertools import chain
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from app.device.frame_fast import fast_body, fast_frame, fast_line
+from app.device.frame_limits import (
+    MAX_ABS_COORD_M,
+    MAX_BODIES,
+    MAX_BODY_ID_CHARS,
+    MAX_LINE_BYTES,
+)
 from app.device.joint_sets import (
     JOINT_SETS,
     NATIVE_UNITS,
@@ -38,17 +44,10 @@ from app.device.joint_sets import (
     to_kinect_v2_space,
 )
 from app.jsonio import dumps, loads
-from app.pipeline.skeleton import JOINT_INDEX, JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
+from app.pipeline.skeleton import JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
 
 FORMAT_NAME = "pointbot-frames"
 FORMAT_VERSION = 1
-#: Lines longer than this are rejected before parsing (a frame of 6 bodies is about 10 kB).
-MAX_LINE_BYTES = 256 * 1024
-MAX_BODIES = 16
-MAX_BODY_ID_CHARS = 64
-#: Coordinates beyond this many metres from the sensor are not a person: most likely millimetres
-#: sent as metres.
-MAX_ABS_COORD_M = 20.0
 
 
 class FrameFormatError(ValueError):
@@ -126,6 +125,9 @@ def parse_frame_line(
 
 def frame_from_obj(obj: Any, where: str = "frame", header: Header = Header()) -> Frame:
     """Validates a decoded frame object and converts it into a :class:`Frame`."""
+    fast = fast_frame(obj, header)
+    if fast is not None:
+        return fast
     if not isinstance(obj, dict):
         raise FrameFormatError(where, f"a frame must be a JSON object, got {type(obj).__name__}")
     unknown = set(obj) - {"t", "bodies", "joint_set", "units"}
@@ -157,73 +159,8 @@ def frame_from_obj(obj: Any, where: str = "frame", header: Header = Header()) ->
     return Frame(float(t), parsed)
 
 
-_FAST_BODY_KEYS = frozenset({"id", "joints", "tracking"})
-_NUMBERS = frozenset({float, int})
-_INTS = frozenset({int})
-_LISTS = frozenset({list})
-_NO_TRACKING: dict[str, int] = {}
-
-
-def _fast_body(obj: Any, header: Header) -> Body | None:
-    """A well-formed Kinect v2 body decoded with a few array operations, or ``None``.
-
-    Replays and ingest mostly carry pointbot's own canonical frames, for which the checks of
-    :func:`_body_from_obj` joint by joint cost more than the rest of a replay. This path checks
-    the same rules at once (types by set, shape and finiteness by array) and accepts only what
-    the full validator accepts, building the same arrays; anything else (another joint set, a
-    ``null`` joint, an integer id, any error) returns ``None`` so that the full validator judges
-    it and words the error. A property test checks that both agree on arbitrary input.
-    """
-    if (
-        header.joint_set != "kinect_v2"
-        or type(obj) is not dict
-        or not obj.keys() <= _FAST_BODY_KEYS
-    ):
-        return None
-    body_id = obj.get("id")
-    joints_obj = obj.get("joints")
-    tracking_obj = obj.get("tracking", _NO_TRACKING)
-    if (
-        type(body_id) is not str
-        or not 0 < len(body_id) <= MAX_BODY_ID_CHARS
-        or type(joints_obj) is not dict
-        or type(tracking_obj) is not dict
-    ):
-        return None
-    values = list(joints_obj.values())
-    try:
-        rows = [JOINT_INDEX[name] for name in joints_obj]
-        if not set(map(type, values)) <= _LISTS:
-            return None
-        if not set(map(type, chain.from_iterable(values))) <= _NUMBERS:
-            return None
-        coords = np.array(values, dtype=np.float64) if values else np.empty((0, 3))
-    except (KeyError, TypeError, ValueError, OverflowError):
-        return None
-    if coords.shape != (len(values), 3) or not np.isfinite(coords).all():
-        return None
-    raw = np.full((NUM_JOINTS, 3), np.nan)
-    raw[rows] = coords
-    tracking = np.zeros(NUM_JOINTS, np.int8)
-    tracking[rows] = TRACKED
-    if tracking_obj:
-        states = list(tracking_obj.values())
-        try:
-            named = [JOINT_INDEX[name] for name in tracking_obj]
-        except KeyError:
-            return None
-        if not set(map(type, states)) <= _INTS or min(states) < 0 or max(states) > 2:
-            return None
-        present = tracking[named] != 0  # tracking applies to delivered joints only
-        tracking[np.asarray(named)[present]] = np.asarray(states, dtype=np.int8)[present]
-    joints = to_kinect_v2_space(raw, header.joint_set, header.units)
-    if rows and float(np.abs(joints[rows]).max()) > MAX_ABS_COORD_M:
-        return None
-    return Body(body_id, joints, tracking)
-
-
 def _body_from_obj(obj: Any, where: str, header: Header) -> Body:
-    fast = _fast_body(obj, header)
+    fast = fast_body(obj, header)
     if fast is not None:
         return fast
     return _validated_body(obj, where, header)
@@ -336,6 +273,11 @@ def iter_frames(
     for line_no, line in enumerate(lines, start=1):
         stripped = line.strip()
         if not stripped:
+            continue
+        frame = fast_line(stripped, current) if line_no > 1 or header is not None else None
+        if frame is not None and frame.t > last_t:
+            last_t = frame.t
+            yield frame
             continue
         where = f"{prefix}line {line_no}"
         terminated = line.endswith(b"\n" if isinstance(line, bytes) else "\n")

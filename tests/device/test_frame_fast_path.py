@@ -14,7 +14,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from app.device import frame_format
+from app.device import frame_fast, frame_format
 from app.device.frame_format import FrameFormatError, Header, parse_frame_line
 from app.jsonio import dumps
 from app.pipeline.skeleton import JOINT_NAMES
@@ -84,7 +84,7 @@ def _same_body(a, b) -> None:
 @settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(obj=_body(), header=_HEADERS)
 def test_fast_path_builds_what_the_validator_builds_or_declines(obj, header) -> None:
-    fast = frame_format._fast_body(obj, header)
+    fast = frame_fast.fast_body(obj, header)
     try:
         full = frame_format._validated_body(obj, "body", header)
     except FrameFormatError:
@@ -137,11 +137,81 @@ def test_the_fast_path_takes_canonical_bodies() -> None:
         "joints": {"Head": [0.1, 1.6, 2.5], "HandRight": [0.4, 1.2, 2.1]},
         "tracking": {"Head": 2, "HandRight": 1},
     }
-    fast = frame_format._fast_body(body, Header())
+    fast = frame_fast.fast_body(body, Header())
     assert fast is not None
     assert fast.joints[3].tolist() == [0.1, 1.6, 2.5] and fast.tracking[11] == 1
     assert np.isnan(fast.joints[0]).all() and fast.tracking[0] == 0
     # An integer id, a null joint or millimetres go to the full validator.
-    assert frame_format._fast_body({**body, "id": 7}, Header()) is None
-    assert frame_format._fast_body({**body, "joints": {"Head": None}}, Header()) is None
-    assert frame_format._fast_body(body, Header(joint_set="kinect_v1")) is None
+    assert frame_fast.fast_body({**body, "id": 7}, Header()) is None
+    assert frame_fast.fast_body({**body, "joints": {"Head": None}}, Header()) is None
+    assert frame_fast.fast_body(body, Header(joint_set="kinect_v1")) is None
+
+
+_FRAME = st.one_of(
+    st.fixed_dictionaries(
+        {"t": st.floats(0, 1e6), "bodies": st.lists(_body(), max_size=3)},
+    ),
+    st.fixed_dictionaries(
+        {},
+        optional={
+            "t": st.one_of(st.floats(allow_nan=True), st.integers(), st.booleans(), st.text()),
+            "bodies": st.one_of(st.lists(_body(), max_size=3), st.integers(), st.none()),
+            "units": st.sampled_from(["m", "mm", "km"]),
+            "extra": st.integers(),
+        },
+    ),
+    st.lists(st.integers(), max_size=2),
+)
+
+
+def _without_fast_path():
+    from unittest import mock
+
+    return mock.patch.multiple(
+        frame_format,
+        fast_frame=lambda *_: None,
+        fast_body=lambda *_: None,
+        fast_line=lambda *_: None,
+    )
+
+
+def _outcome(call):
+    try:
+        frame = call()
+    except FrameFormatError as error:
+        return ("error", str(error))
+    return (
+        "frame",
+        frame.t,
+        [(b.id, b.joints.tobytes(), b.tracking.tobytes()) for b in frame.bodies],
+    )
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(obj=_FRAME, header=_HEADERS)
+def test_frames_come_out_the_same_with_or_without_the_fast_path(obj, header) -> None:
+    fast = _outcome(lambda: frame_format.frame_from_obj(obj, "frame", header))
+    with _without_fast_path():
+        full = _outcome(lambda: frame_format.frame_from_obj(obj, "frame", header))
+    assert fast == full
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(frames=st.lists(_FRAME, min_size=1, max_size=4))
+def test_streams_of_lines_come_out_the_same_with_or_without_the_fast_path(frames) -> None:
+    lines = [dumps(f) + "\n" for f in frames if _encodable(f)]
+
+    def read():
+        out = list(frame_format.iter_frames(lines, source="s"))
+        return [_outcome(lambda f=f: f) for f in out]
+
+    def outcome():
+        try:
+            return read()
+        except FrameFormatError as error:
+            return ("error", str(error))
+
+    fast = outcome()
+    with _without_fast_path():
+        full = outcome()
+    assert fast == full
