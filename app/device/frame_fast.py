@@ -21,7 +21,7 @@ import orjson
 
 from app.device.frame_limits import MAX_ABS_COORD_M, MAX_BODIES, MAX_BODY_ID_CHARS, MAX_LINE_BYTES
 from app.device.joint_sets import to_kinect_v2_space
-from app.pipeline.skeleton import JOINT_INDEX, NUM_JOINTS, TRACKED, Body, Frame
+from app.pipeline.skeleton import JOINT_INDEX, JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
 
 if TYPE_CHECKING:
     from app.device.frame_format import Header
@@ -72,6 +72,7 @@ _INTS = frozenset({int})
 _LISTS = frozenset({list})
 _NO_TRACKING: dict[str, int] = {}
 _ALL_JOINTS = list(range(NUM_JOINTS))
+_NAMES = list(JOINT_NAMES)
 
 
 def fast_body(obj: Any, header: Header) -> Body | None:
@@ -94,7 +95,8 @@ def fast_body(obj: Any, header: Header) -> Body | None:
         return None
     values = list(joints_obj.values())
     try:
-        rows = [JOINT_INDEX[name] for name in joints_obj]
+        names = list(joints_obj)
+        rows = _ALL_JOINTS if names == _NAMES else [JOINT_INDEX[name] for name in names]
         if not set(map(type, values)) <= _LISTS:
             return None
         if not set(map(type, chain.from_iterable(values))) <= _NUMBERS:
@@ -121,7 +123,8 @@ def fast_body(obj: Any, header: Header) -> Body | None:
     if tracking_obj:
         states = list(tracking_obj.values())
         try:
-            named = [JOINT_INDEX[name] for name in tracking_obj]
+            names = list(tracking_obj)
+            named = _ALL_JOINTS if names == _NAMES else [JOINT_INDEX[name] for name in names]
         except KeyError:
             return None
         if not set(map(type, states)) <= _INTS or min(states) < 0 or max(states) > 2:

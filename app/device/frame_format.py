@@ -304,5 +304,6 @@ def read_frames(
 ) -> Iterator[Frame]:
     """Reads a JSONL recording lazily; errors name the file and line."""
     path = Path(path)
-    with path.open("r", encoding="utf-8", newline="") as handle:
+    # Bytes, not text: orjson decodes UTF-8 itself, and a bad byte is one line's located error.
+    with path.open("rb") as handle:
         yield from iter_frames(handle, source=str(path), on_warning=on_warning)

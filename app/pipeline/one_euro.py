@@ -58,3 +58,54 @@ class OneEuroFilter:
         self._x = np.array(x, dtype=np.float64)
         self._dx = np.zeros_like(self._x)
         return self._x.copy()
+
+
+def filter_together(
+    filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
+) -> list[np.ndarray]:
+    """``[f(t, x) for f, x in zip(filters, xs)]``, with one array operation per step for all.
+
+    Every body in a frame pays the filter's dozen small numpy calls, and at six bodies those
+    calls, not the arithmetic, are the cost. Filters that are running with the same parameters
+    (the recognizer tunes them all alike) are stacked into ``(B, N, 3)`` arrays and stepped
+    together; the arithmetic is elementwise, so each body's result is bit for bit what its own
+    filter would give. Filters that (re)start, or that a caller tuned differently, step alone.
+    """
+    if len(filters) < 2 or len({id(f) for f in filters}) != len(filters):
+        # One body, or one filter twice (it must see its own first result): step one by one.
+        return [f(t, x) for f, x in zip(filters, xs, strict=True)]
+    out: list[np.ndarray | None] = [None] * len(filters)
+    together: list[int] = []
+    first = filters[0]
+    params = (first.min_cutoff_hz, first.beta, first.d_cutoff_hz)
+    for i, (f, x) in enumerate(zip(filters, xs, strict=True)):
+        steady = f._x is not None and f._t is not None and f._x.shape == x.shape
+        if steady and t - f._t > 0.0 and (f.min_cutoff_hz, f.beta, f.d_cutoff_hz) == params:
+            together.append(i)
+        else:
+            out[i] = f(t, x)
+    if len(together) == 1:
+        i = together[0]
+        out[i] = filters[i](t, xs[i])
+    elif together:
+        group = [filters[i] for i in together]
+        x = np.stack([xs[i] for i in together])
+        x_prev = np.stack([f._x for f in group])  # type: ignore[misc]
+        dx_prev = np.stack([f._dx for f in group])  # type: ignore[misc]
+        dt = np.array([t - f._t for f in group])[:, None, None]  # type: ignore[operator]
+        min_cutoff_hz, beta, d_cutoff_hz = params
+        # The same expressions as OneEuroFilter.__call__, broadcast over the first axis.
+        dx = (x - x_prev) / dt
+        dx_hat = dx_prev + _alpha(d_cutoff_hz, dt) * (dx - dx_prev)  # type: ignore[arg-type]
+        speed = np.sqrt((dx_hat * dx_hat).sum(axis=2, keepdims=True))
+        alpha = _alpha(min_cutoff_hz + beta * speed, dt)  # type: ignore[arg-type]
+        x_hat = x_prev + alpha * (x - x_prev)
+        fresh = np.isnan(x_hat)
+        if fresh.any():
+            x_hat = np.where(fresh, x, x_hat)
+            dx_hat = np.where(fresh, 0.0, dx_hat)
+        result = x_hat.copy()
+        for k, (i, f) in enumerate(zip(together, group, strict=True)):
+            f._t, f._x, f._dx = t, x_hat[k], dx_hat[k]
+            out[i] = result[k]
+    return out  # type: ignore[return-value]

@@ -41,7 +41,7 @@ def implausibility(rows: list[list[float]], tracked_count: int, config: BodyConf
 
 
 def count_tracked(tracking: list[int]) -> int:
-    return sum(1 for state in tracking if state == TRACKED)
+    return tracking.count(TRACKED)
 
 
 def _distance(a: list[float], b: list[float]) -> float | None:

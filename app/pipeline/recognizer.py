@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 
 from app.config import PointbotConfig
-from app.pipeline.one_euro import OneEuroFilter
+from app.pipeline.contacts import hands_touching
+from app.pipeline.one_euro import OneEuroFilter, filter_together
 from app.pipeline.plausibility import count_tracked, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
 from app.pipeline.skeleton import Body, Frame, Joint
@@ -132,8 +133,8 @@ class Recognizer:
             track = self._tracks.get(body.id)
             if track is None:
                 track = self._tracks[body.id] = BodyTrack(body.id, t, t)
-            self._observe(track, body, t)
             tracks.append(track)
+        self._observe(tracks, frame.bodies, t)
         contacts = self._contacts(tracks)
         for track in tracks:
             transition = self._detect(track, t, contacts.get(track.id, frozenset()))
@@ -190,26 +191,31 @@ class Recognizer:
             ),
         )
 
-    def _observe(self, track: BodyTrack, body: Body, t: float) -> None:
-        """Filters the body's joints and judges whether it is a plausible person."""
+    def _observe(self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float) -> None:
+        """Filters the bodies' joints (all together) and judges whether each is a person."""
         config = self._config
-        joints = body.joints
         if config.filter.enabled:
-            if track.filter is None:
-                track.filter = OneEuroFilter()
-                self._tune(track.filter)
-            joints = track.filter(t, joints)
-        elif track.filter is not None:
-            track.filter = None
-        track.last_seen_t = t
-        track.lost_reported = False
-        track.joints, track.tracking = joints, body.tracking
-        track.rows, track.states = joints.tolist(), body.tracking.tolist()
-        track.rejected = (
-            implausibility(track.rows, count_tracked(track.states), config.body)
-            if config.body.check_plausibility
-            else None
-        )
+            for track in tracks:
+                if track.filter is None:
+                    track.filter = OneEuroFilter()
+                    self._tune(track.filter)
+            filters = [track.filter for track in tracks if track.filter is not None]
+            filtered = filter_together(filters, t, [body.joints for body in bodies])
+        else:
+            for track in tracks:
+                track.filter = None
+            filtered = [body.joints for body in bodies]
+        check = config.body.check_plausibility
+        for track, body, joints in zip(tracks, bodies, filtered, strict=True):
+            track.last_seen_t = t
+            track.lost_reported = False
+            track.joints, track.tracking = joints, body.tracking
+            track.rows, track.states = joints.tolist(), body.tracking.tolist()
+            track.rejected = (
+                implausibility(track.rows, count_tracked(track.states), config.body)
+                if check
+                else None
+            )
 
     def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
         return track.detector.update(
@@ -234,14 +240,12 @@ class Recognizer:
         ]
         if not candidates:
             return {}
-        # Absent joints move far away instead of poisoning the minimum with NaN.
-        joints = np.nan_to_num(np.stack([tr.joints for tr in people]), nan=1e6)  # (N, 25, 3)
-        owners = [i for i, _, _ in candidates]
-        points = joints[owners, [hand for _, _, hand in candidates]]  # (M, 3)
-        offsets = joints[None] - points[:, None, None]  # (M, N, 25, 3)
-        nearest = (offsets * offsets).sum(axis=-1).min(axis=-1)  # (M, N)
-        nearest[np.arange(len(candidates)), owners] = np.inf
-        hits = (nearest < det.contact_distance_m**2).any(axis=-1).tolist()
+        hits = hands_touching(
+            [tr.joints for tr in people],  # type: ignore[misc]
+            [i for i, _, _ in candidates],
+            [hand for _, _, hand in candidates],
+            det.contact_distance_m,
+        )
         contacts: dict[str, set[Side]] = {}
         for (i, side, _), hit in zip(candidates, hits, strict=True):
             if hit:
