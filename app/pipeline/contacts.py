@@ -21,10 +21,12 @@ def hands_touching(
 ) -> list[bool]:
     """For each candidate hand (body ``owners[k]``, joint ``hands[k]``): is it within
     ``distance_m`` of any joint of any *other* body in ``joints`` (``(25, 3)`` arrays)?"""
-    stacked = np.stack(joints)  # (N, 25, 3), a new array: safe to overwrite
+    stacked = np.array(joints)  # (N, 25, 3), a new array: safe to overwrite
     stacked[np.isnan(stacked)] = _FAR_M
     points = stacked[owners, hands]  # (M, 3)
     offsets = stacked[None] - points[:, None, None]  # (M, N, 25, 3)
-    nearest = (offsets * offsets).sum(axis=-1).min(axis=-1)  # (M, N)
-    nearest[range(len(owners)), owners] = np.inf  # a hand always touches its own body
+    squares = offsets * offsets
+    # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up.
+    nearest = (squares[..., 0] + squares[..., 1] + squares[..., 2]).min(axis=-1)  # (M, N)
+    nearest[np.arange(len(owners)), owners] = np.inf  # a hand always touches its own body
     return (nearest < distance_m * distance_m).any(axis=-1).tolist()

@@ -89,15 +89,18 @@ def filter_together(
         out[i] = filters[i](t, xs[i])
     elif together:
         group = [filters[i] for i in together]
-        x = np.stack([xs[i] for i in together])
-        x_prev = np.stack([f._x for f in group])  # type: ignore[misc]
-        dx_prev = np.stack([f._dx for f in group])  # type: ignore[misc]
+        x = np.array([xs[i] for i in together])
+        x_prev = np.array([f._x for f in group])  # type: ignore[misc]
+        dx_prev = np.array([f._dx for f in group])  # type: ignore[misc]
         dt = np.array([t - f._t for f in group])[:, None, None]  # type: ignore[operator]
         min_cutoff_hz, beta, d_cutoff_hz = params
         # The same expressions as OneEuroFilter.__call__, broadcast over the first axis.
         dx = (x - x_prev) / dt
         dx_hat = dx_prev + _alpha(d_cutoff_hz, dt) * (dx - dx_prev)  # type: ignore[arg-type]
-        speed = np.sqrt((dx_hat * dx_hat).sum(axis=2, keepdims=True))
+        # x² + y² + z² added in the order numpy's sum over three elements adds them, without
+        # a reduction's set-up cost.
+        squares = dx_hat * dx_hat
+        speed = np.sqrt(squares[..., 0:1] + squares[..., 1:2] + squares[..., 2:3])
         alpha = _alpha(min_cutoff_hz + beta * speed, dt)  # type: ignore[arg-type]
         x_hat = x_prev + alpha * (x - x_prev)
         fresh = np.isnan(x_hat)

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from app.config import BodyConfig
 from app.pipeline.skeleton import TRACKED, Joint
 
@@ -47,3 +49,35 @@ def count_tracked(tracking: list[int]) -> int:
 def _distance(a: list[float], b: list[float]) -> float | None:
     d = math.dist(a, b)
     return None if math.isnan(d) else d
+
+
+_TORSO = (int(Joint.Head), int(Joint.SpineBase))
+_BONE_A = np.array([_TORSO[0]] + [int(a) for _, a, _ in _ARM_BONES])
+_BONE_B = np.array([_TORSO[1]] + [int(b) for _, _, b in _ARM_BONES])
+#: Lengths this close to a limit are judged by :func:`implausibility` itself: numpy's and
+#: ``math.dist``'s last bits may differ, and a verdict must not depend on which computed it.
+_MARGIN_M = 1e-9
+
+
+def implausibilities(
+    joints: np.ndarray, tracking: np.ndarray, rows: list[list[list[float]]], config: BodyConfig
+) -> list[str | None]:
+    """:func:`implausibility` for several bodies at once (``(B, 25, 3)`` joints, ``(B, 25)``
+    tracking, the joints as lists), with the same verdicts and reasons.
+
+    All bodies' torso and arm bones are measured in one array pass; a body whose every length
+    lies clearly inside its limits (or is missing) and that has enough tracked joints is
+    plausible. Any other body is judged by :func:`implausibility`, which words the reason.
+    """
+    tracked = (tracking == TRACKED).sum(axis=1)  # (B,)
+    offsets = joints[:, _BONE_A] - joints[:, _BONE_B]  # (B, 5, 3)
+    lengths = np.sqrt((offsets * offsets).sum(axis=2))  # (B, 5), NaN where a joint is absent
+    low = np.array([config.min_torso_m] + [config.min_arm_bone_m] * 4) + _MARGIN_M
+    high = np.array([config.max_torso_m] + [config.max_arm_bone_m] * 4) - _MARGIN_M
+    inside = np.isnan(lengths) | ((lengths > low) & (lengths < high))
+    clear = (inside.all(axis=1) & (tracked >= config.min_tracked_joints)).tolist()
+    counts = tracked.tolist()
+    return [
+        None if ok else implausibility(body_rows, count, config)
+        for ok, body_rows, count in zip(clear, rows, counts, strict=True)
+    ]

@@ -29,7 +29,7 @@ import numpy as np
 from app.config import PointbotConfig
 from app.pipeline.contacts import hands_touching
 from app.pipeline.one_euro import OneEuroFilter, filter_together
-from app.pipeline.plausibility import count_tracked, implausibility
+from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
 from app.pipeline.skeleton import Body, Frame, Joint
 
@@ -205,17 +205,25 @@ class Recognizer:
             for track in tracks:
                 track.filter = None
             filtered = [body.joints for body in bodies]
-        check = config.body.check_plausibility
-        for track, body, joints in zip(tracks, bodies, filtered, strict=True):
+        joints_rows = [joints.tolist() for joints in filtered]
+        if not config.body.check_plausibility:
+            verdicts: list[str | None] = [None] * len(tracks)
+        elif len(tracks) > 1:  # one array pass for the crowd
+            tracking = np.array([body.tracking for body in bodies])
+            verdicts = implausibilities(np.array(filtered), tracking, joints_rows, config.body)
+        else:
+            verdicts = [
+                implausibility(rows, count_tracked(body.tracking.tolist()), config.body)
+                for rows, body in zip(joints_rows, bodies, strict=True)
+            ]
+        for track, body, joints, rows, verdict in zip(
+            tracks, bodies, filtered, joints_rows, verdicts, strict=True
+        ):
             track.last_seen_t = t
             track.lost_reported = False
             track.joints, track.tracking = joints, body.tracking
-            track.rows, track.states = joints.tolist(), body.tracking.tolist()
-            track.rejected = (
-                implausibility(track.rows, count_tracked(track.states), config.body)
-                if check
-                else None
-            )
+            track.rows, track.states = rows, body.tracking.tolist()
+            track.rejected = verdict
 
     def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
         return track.detector.update(

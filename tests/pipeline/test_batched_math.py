@@ -21,6 +21,7 @@ from app.device.synthetic import SensorNoise
 from app.device.synthetic.scenarios import SCENARIOS, make_scenario
 from app.pipeline import recognizer as recognizer_module
 from app.pipeline.one_euro import OneEuroFilter, filter_together
+from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
 
@@ -40,6 +41,14 @@ def _hands_touching_as_before(joints, owners, hands, distance_m):
     return (nearest < distance_m**2).any(axis=-1).tolist()
 
 
+def _each_alone(joints, tracking, rows, config):
+    """Plausibility as it was: each body judged on its own."""
+    return [
+        implausibility(body_rows, count_tracked(states.tolist()), config)
+        for body_rows, states in zip(rows, tracking, strict=True)
+    ]
+
+
 def _replay(frames: list[Frame], config: PointbotConfig):
     recognizer = Recognizer(config)
     events, trace = [], []
@@ -55,6 +64,7 @@ def _both(frames: list[Frame], config: PointbotConfig):
     with (
         mock.patch.object(recognizer_module, "filter_together", _one_by_one),
         mock.patch.object(recognizer_module, "hands_touching", _hands_touching_as_before),
+        mock.patch.object(recognizer_module, "implausibilities", _each_alone),
     ):
         original = _replay(frames, config)
     return batched, original
@@ -111,3 +121,31 @@ def test_batched_filter_matches_each_filter_with_gaps_and_missing_joints() -> No
     out = filter_together(together[:2], 11.0, [np.zeros((25, 3))] * 2)
     out[0][:] = 99.0
     assert not np.any(together[0]._x == 99.0)
+
+
+def test_batched_plausibility_gives_the_same_verdicts_and_reasons() -> None:
+    """Bodies scaled so that bones land on, just inside and just outside every limit."""
+    config = PointbotConfig().body
+    frames = synthetic_stream(1, 4.0)
+    rng = np.random.default_rng(1)
+    joints, tracking = [], []
+    for frame in frames[:: max(1, len(frames) // 40)]:
+        body = frame.bodies[0]
+        for scale in (0.3, 0.6, 0.9999999999, 1.0, 1.5, 2.2, rng.uniform(0.2, 2.5)):
+            j = body.joints * scale
+            if rng.random() < 0.3:
+                j[rng.integers(25)] = np.nan
+            states = body.tracking.copy()
+            states[rng.integers(25, size=rng.integers(0, 16))] = 1
+            joints.append(j)
+            tracking.append(states)
+    # A torso exactly at its limit, computed as math.dist computes it.
+    edge = joints[0].copy()
+    edge[3] = edge[0] + np.array([0.0, config.max_torso_m, 0.0])
+    joints.append(edge)
+    tracking.append(tracking[0])
+    stacked, states = np.array(joints), np.array(tracking)
+    rows = stacked.tolist()
+    got = implausibilities(stacked, states, rows, config)
+    assert got == _each_alone(stacked, states, rows, config)
+    assert any(v is None for v in got) and len({v for v in got if v is not None}) > 3
