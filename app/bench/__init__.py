@@ -19,6 +19,7 @@ BENCHMARKS: dict[str, str] = {
     "scene": "app.bench.scene:bench_scene",
     "memory": "app.bench.memory:bench_memory",
     "sim": "app.bench.sim:bench_sim",
+    "cli": "app.bench.cli:bench_cli",
 }
 
 

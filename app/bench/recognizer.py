@@ -7,7 +7,6 @@ every phase of the detector are exercised.
 
 from __future__ import annotations
 
-import gc
 import time
 
 import numpy as np
@@ -62,23 +61,19 @@ def bench_recognizer(config: PointbotConfig | None = None, seconds: float = 120.
             recognizer.process(frame)
         recognizer.reset()
         latencies = np.empty(len(frames))
-        gc_was_enabled = gc.isenabled()
-        gc.disable()
-        try:
-            clock = time.perf_counter
-            start = clock()
-            for i, frame in enumerate(frames):
-                before = clock()
-                recognizer.process(frame)
-                latencies[i] = clock() - before
-            total = clock() - start
-        finally:
-            if gc_was_enabled:
-                gc.enable()
+        # The garbage collector stays on: a user's process runs with it, pauses included.
+        clock = time.perf_counter
+        start = clock()
+        for i, frame in enumerate(frames):
+            before = clock()
+            recognizer.process(frame)
+            latencies[i] = clock() - before
+        total = clock() - start
         results[f"bodies_{bodies}"] = {
             "frames": len(frames),
             "frames_per_s": round(len(frames) / total, 1),
             "p50_us": round(float(np.percentile(latencies, 50)) * 1e6, 1),
             "p99_us": round(float(np.percentile(latencies, 99)) * 1e6, 1),
+            "gc": "on",
         }
     return results

@@ -4,10 +4,14 @@ The recording is written once to a temporary JSON Lines file (one synthetic pers
 noise, pointing now and then), then replayed by :func:`app.recognize.write_events` (what
 ``pointbot detect`` runs) with its output sent to a null sink, so the figure includes reading and
 parsing the file, the recognizer and encoding every event as JSON, as a user of ``detect`` gets.
+The same command is also timed in a fresh interpreter (``command_s``, ``startup_s``), so the
+interpreter's start and the imports are reported too.
 """
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -68,7 +72,12 @@ def replay_through_detect(path: Path) -> float:
 
 
 def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:
-    """``{"frames_per_s", "parse_frames_per_s", "frames", "recording_s", "file_mb", ...}``."""
+    """``{"frames_per_s", "parse_frames_per_s", "frames", "recording_s", "file_mb", ...}``.
+
+    ``frames_per_s`` is measured in this process (the engine of ``detect``); ``command_s`` is
+    the whole command in a fresh interpreter (start-up, imports and all), and ``startup_s`` the
+    same command on a recording without frames: what every ``pointbot detect`` pays first.
+    """
     with tempfile.TemporaryDirectory(prefix="pointbot-bench-") as tmp:
         path = Path(tmp) / "replay.jsonl"
         frames = write_recording(path, seconds, bodies)
@@ -77,6 +86,10 @@ def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:
         parsed = sum(1 for _ in read_frames(path))
         parse_s = time.perf_counter() - start
         total_s = replay_through_detect(path)
+        empty = Path(tmp) / "empty.jsonl"
+        empty.write_text(encode_header() + "\n", encoding="utf-8")
+        startup_s = _command_s(empty)
+        command_s = _command_s(path)
     return {
         "frames": frames,
         "bodies": bodies,
@@ -86,4 +99,20 @@ def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:
         "seconds": round(total_s, 6),
         "realtime_factor": round(seconds / total_s, 1),
         "parse_frames_per_s": round(parsed / parse_s, 1),
+        "command_s": round(command_s, 4),
+        "command_frames_per_s": round(frames / command_s, 1),
+        "startup_s": round(startup_s, 4),
     }
+
+
+def _command_s(path: Path) -> float:
+    """Wall seconds of ``python -m app detect FILE`` in a fresh interpreter, output discarded."""
+    start = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "app", "detect", str(path)],
+        cwd=Path(__file__).resolve().parents[2],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        check=True,
+    )
+    return time.perf_counter() - start

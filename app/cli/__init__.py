@@ -44,8 +44,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "bench": (
         "app.cli.bench",
-        "Runs the benchmarks on this machine, one after another, and prints each figure "
-        "against its target.",
+        "Runs the benchmarks one after another and prints each figure against its target.",
     ),
     "eval": (
         "app.cli.evaluate",

@@ -31,3 +31,13 @@ def test_bench_replay_reports_throughput_of_the_whole_file() -> None:
     assert result["recording_s"] == 2.0
     assert result["frames_per_s"] > 0
     assert result["frames_per_s"] == pytest.approx(result["frames"] / result["seconds"], rel=0.01)
+
+
+def test_bench_replay_reports_the_command_in_a_fresh_interpreter() -> None:
+    result = replay.bench_replay(seconds=2.0)
+    # A fresh interpreter costs imports and start-up on top of the in-process engine.
+    assert result["startup_s"] > 0.0
+    assert result["command_s"] > result["seconds"]
+    assert result["command_frames_per_s"] == pytest.approx(
+        result["frames"] / result["command_s"], rel=0.01
+    )
