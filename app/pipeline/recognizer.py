@@ -204,13 +204,13 @@ class Recognizer:
         else:
             for track in tracks:
                 track.filter = None
-            filtered = [body.joints for body in bodies]
-        joints_rows = [joints.tolist() for joints in filtered]
+            filtered = np.array([body.joints for body in bodies])
+        joints_rows = filtered.tolist()  # (B, 25, 3) as lists in one call, for the detectors
         if not config.body.check_plausibility:
             verdicts: list[str | None] = [None] * len(tracks)
         elif len(tracks) > 1:  # one array pass for the crowd
             tracking = np.array([body.tracking for body in bodies])
-            verdicts = implausibilities(np.array(filtered), tracking, joints_rows, config.body)
+            verdicts = implausibilities(filtered, tracking, joints_rows, config.body)
         else:
             verdicts = [
                 implausibility(rows, count_tracked(body.tracking.tolist()), config.body)

@@ -28,7 +28,7 @@ from app.pipeline.skeleton import Frame
 
 def _one_by_one(filters, t, xs):
     """The filter as it was: each body's filter called on its own."""
-    return [f(t, x) for f, x in zip(filters, xs, strict=True)]
+    return np.array([f(t, x) for f, x in zip(filters, xs, strict=True)])
 
 
 def _hands_touching_as_before(joints, owners, hands, distance_m):
@@ -115,6 +115,7 @@ def test_batched_filter_matches_each_filter_with_gaps_and_missing_joints() -> No
         present = [i for i in range(6) if rng.random() < 0.85]
         expected = [alone[i](t, xs[i]) for i in present]
         got = filter_together([together[i] for i in present], t, [xs[i] for i in present])
+        assert got.shape == (len(present), 25, 3)
         for a, b in zip(expected, got, strict=True):
             assert np.array_equal(a, b, equal_nan=True)
     # Results are the caller's to keep: changing one does not change the filter's state.
