@@ -208,6 +208,9 @@ def bench_markdown(bench: dict[str, Any]) -> str:
         add("replay", "frames/s through `detect` (10 min, 30 Hz, parsing included)",
             f"{r['frames_per_s']:.0f} ({r['realtime_factor']}× real time)")  # fmt: skip
         add("replay", "parsing alone, frames/s", f"{r['parse_frames_per_s']:.0f}")
+        if "command_s" in r:
+            add("replay", "`python -m app detect` in a fresh interpreter: s (start-up s)",
+                f"{r['command_s']} ({r['startup_s']})")  # fmt: skip
     if "ingest_latency" in bench:
         r = bench["ingest_latency"]
         add("ingest_latency", "p50 / p99 / max ms beyond the hold",
@@ -219,11 +222,23 @@ def bench_markdown(bench: dict[str, Any]) -> str:
             "< 0.20")  # fmt: skip
         add("scene", "CPU per rendered frame (ms)", r["cpu_ms_per_frame"])
         add("scene", "frames rendered per s", r["rendered_hz"])
+        if "server_cpu_share_no_client" in r:
+            add("scene", "server CPU share: no viser / viser, no client / Chromium client",
+                f"{r['server_cpu_share_without_scene']} / {r['server_cpu_share_no_client']} / "
+                f"{r['server_cpu_share_with_scene']}")  # fmt: skip
     if "memory" in bench:
         r = bench["memory"]
         add("memory", "RSS after 1 min / after 10 min (MB)",
             f"{r['rss_1min_mb']} / {r['rss_10min_mb']}", "no growth")  # fmt: skip
         add("memory", "growth (MB per simulated minute)", r["growth_per_min_mb"])
+    if "cli" in bench:
+        r = bench["cli"]
+        add("cli", "`pointbot --help` / `import typer, rich` wall s (median)",
+            f"{r['help_s']} / {r['import_typer_rich_s']}")  # fmt: skip
+    for name, goal in bench.get("goals", {}).items():
+        if "/" in name or name == "cli.help_over_import":  # the ratios within the run
+            verdict = {True: "met", False: "not met", None: "?"}[goal["met"]]
+            add("ratio", f"`{name}`", f"**{goal['value']}** ({verdict})", goal["target"])
     return _table(["benchmark", "figure", "value", "target"], rows)
 
 
