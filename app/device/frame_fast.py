@@ -70,6 +70,7 @@ _FAST_BODY_KEYS = frozenset({"id", "joints", "tracking"})
 _NUMBERS = frozenset({float, int})
 _INTS = frozenset({int})
 _LISTS = frozenset({list})
+_THREE = frozenset({3})
 _NO_TRACKING: dict[str, int] = {}
 _ALL_JOINTS = list(range(NUM_JOINTS))
 _NAMES = list(JOINT_NAMES)
@@ -101,7 +102,11 @@ def fast_body(obj: Any, header: Header) -> Body | None:
             return None
         if not set(map(type, chain.from_iterable(values))) <= _NUMBERS:
             return None
-        coords = np.array(values, dtype=np.float64) if values else np.empty((0, 3))
+        if not set(map(len, values)) <= _THREE:
+            return None
+        # fromiter: half the cost of np.array on a list of lists, the same float conversion.
+        flat = np.fromiter(chain.from_iterable(values), np.float64, 3 * len(values))
+        coords = flat.reshape(len(values), 3)
     except (KeyError, TypeError, ValueError, OverflowError):
         return None
     if coords.shape != (len(values), 3):
