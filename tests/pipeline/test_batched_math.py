@@ -78,7 +78,7 @@ def test_scenarios_give_identical_events(name: str) -> None:
     assert events == events_before
     assert trace == trace_before
     if scenario.truth:  # the scenarios with gestures: some are recognised
-        assert any(e["type"] == "pointing_started" for e in events)
+        assert any(e.to_json()["type"] == "pointing_started" for e in events)
 
 
 def test_six_people_give_identical_events_and_contacts_are_exercised() -> None:
@@ -97,7 +97,7 @@ def test_six_people_give_identical_events_and_contacts_are_exercised() -> None:
     assert any(any(c) for c in calls) and any(not all(c) for c in calls)
     (events, trace), original = batched, _both(frames, config)[1]
     assert events == original[0] and trace == original[1]
-    assert sum(e["type"] == "pointing_started" for e in events) >= 3
+    assert sum(e.to_json()["type"] == "pointing_started" for e in events) >= 3
 
 
 def test_batched_filter_matches_each_filter_with_gaps_and_missing_joints() -> None:
