@@ -70,3 +70,10 @@ def test_unknown_command_suggests_the_close_name() -> None:
     )
     assert result.returncode == 2
     assert "'detect'" in result.stderr
+
+
+def test_every_registered_command_is_listed() -> None:
+    registered: set[str] = set()
+    for module in {module for module, _ in COMMANDS.values()}:
+        registered |= set(load_commands(module))
+    assert registered == set(COMMANDS)
