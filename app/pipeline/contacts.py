@@ -17,12 +17,16 @@ _FAR_M = 1e6
 
 
 def hands_touching(
-    joints: Sequence[np.ndarray], owners: Sequence[int], hands: Sequence[int], distance_m: float
+    joints: Sequence[np.ndarray] | np.ndarray,
+    owners: Sequence[int],
+    hands: Sequence[int],
+    distance_m: float,
 ) -> list[bool]:
     """For each candidate hand (body ``owners[k]``, joint ``hands[k]``): is it within
-    ``distance_m`` of any joint of any *other* body in ``joints`` (``(25, 3)`` arrays)?"""
-    stacked = np.array(joints)  # (N, 25, 3), a new array: safe to overwrite
-    stacked[np.isnan(stacked)] = _FAR_M
+    ``distance_m`` of any joint of any *other* body in ``joints`` (``(25, 3)`` arrays, or all
+    of them as one ``(N, 25, 3)`` array)?"""
+    stacked = np.asarray(joints)  # (N, 25, 3)
+    stacked = np.where(np.isnan(stacked), _FAR_M, stacked)
     points = stacked[owners, hands]  # (M, 3)
     offsets = stacked[None] - points[:, None, None]  # (M, N, 25, 3)
     squares = offsets * offsets

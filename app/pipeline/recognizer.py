@@ -109,6 +109,8 @@ class Recognizer:
         self._tracks: dict[str, BodyTrack] = {}
         self._operator: str | None = None
         self._t: float | None = None
+        self._joints = np.empty((0, 25, 3))
+        """This frame's (filtered) joints of every body, stacked in frame order."""
 
     @property
     def config(self) -> PointbotConfig:
@@ -209,24 +211,30 @@ class Recognizer:
             for track in tracks:
                 track.filter = None
             filtered = np.array([body.joints for body in bodies])
+        self._joints = filtered
         joints_rows = filtered.tolist()  # (B, 25, 3) as lists in one call, for the detectors
+        states_rows: list[list[int]] | None = None
         if not config.body.check_plausibility:
             verdicts: list[str | None] = [None] * len(tracks)
         elif len(tracks) > 1:  # one array pass for the crowd
             tracking = np.array([body.tracking for body in bodies])
             verdicts = implausibilities(filtered, tracking, joints_rows, config.body)
+            states_rows = tracking.tolist()
         else:
+            states_rows = [body.tracking.tolist() for body in bodies]
             verdicts = [
-                implausibility(rows, count_tracked(body.tracking.tolist()), config.body)
-                for rows, body in zip(joints_rows, bodies, strict=True)
+                implausibility(rows, count_tracked(states), config.body)
+                for rows, states in zip(joints_rows, states_rows, strict=True)
             ]
-        for track, body, joints, rows, verdict in zip(
-            tracks, bodies, filtered, joints_rows, verdicts, strict=True
+        if states_rows is None:
+            states_rows = [body.tracking.tolist() for body in bodies]
+        for track, body, joints, rows, states, verdict in zip(
+            tracks, bodies, filtered, joints_rows, states_rows, verdicts, strict=True
         ):
             track.last_seen_t = t
             track.lost_reported = False
             track.joints, track.tracking = joints, body.tracking
-            track.rows, track.states = rows, body.tracking.tolist()
+            track.rows, track.states = rows, states
             track.rejected = verdict
 
     def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
@@ -252,8 +260,10 @@ class Recognizer:
         ]
         if not candidates:
             return {}
+        # Everyone plausible (the usual case): the frame's joints are already stacked.
+        everyone = len(people) == len(tracks)
         hits = hands_touching(
-            [tr.joints for tr in people],  # type: ignore[misc]
+            self._joints if everyone else [tr.joints for tr in people],  # type: ignore[misc]
             [i for i, _, _ in candidates],
             [hand for _, _, hand in candidates],
             det.contact_distance_m,
