@@ -7,6 +7,7 @@ every phase of the detector are exercised.
 
 from __future__ import annotations
 
+import statistics
 import time
 
 import numpy as np
@@ -51,29 +52,46 @@ def synthetic_stream(bodies: int, seconds: float, seed: int = 0) -> list[Frame]:
     ]
 
 
-def bench_recognizer(config: PointbotConfig | None = None, seconds: float = 120.0) -> dict:
-    """``{"bodies_1": {...}, "bodies_6": {...}}`` with frames_per_s, p50_us, p99_us."""
+#: Passes over the stream per body count. The machine is shared: another job's burst slows
+#: whichever pass it lands in, so throughput is the fastest pass (the median is reported too).
+PASSES = 5
+
+
+def bench_recognizer(
+    config: PointbotConfig | None = None, seconds: float = 120.0, passes: int = PASSES
+) -> dict:
+    """``{"bodies_1": {...}, "bodies_6": {...}}`` with frames_per_s, p50_us, p99_us.
+
+    Each pass replays the whole stream through a fresh recognizer state. ``frames_per_s`` is
+    the fastest pass and ``frames_per_s_median`` the median one; the latency percentiles are
+    over every frame of every pass, so they keep the machine's bursts. The garbage collector
+    stays on: a user's process runs with it, pauses included.
+    """
     results = {}
     for bodies in (1, 6):
         frames = synthetic_stream(bodies, seconds)
         recognizer = Recognizer(config or PointbotConfig())
         for frame in frames[:30]:  # warm up caches and lazily created state
             recognizer.process(frame)
-        recognizer.reset()
-        latencies = np.empty(len(frames))
-        # The garbage collector stays on: a user's process runs with it, pauses included.
+        latencies = np.empty((passes, len(frames)))
+        totals = []
         clock = time.perf_counter
-        start = clock()
-        for i, frame in enumerate(frames):
-            before = clock()
-            recognizer.process(frame)
-            latencies[i] = clock() - before
-        total = clock() - start
+        for p in range(passes):
+            recognizer.reset()
+            row = latencies[p]
+            start = clock()
+            for i, frame in enumerate(frames):
+                before = clock()
+                recognizer.process(frame)
+                row[i] = clock() - before
+            totals.append(clock() - start)
         results[f"bodies_{bodies}"] = {
             "frames": len(frames),
-            "frames_per_s": round(len(frames) / total, 1),
+            "frames_per_s": round(len(frames) / min(totals), 1),
+            "frames_per_s_median": round(len(frames) / statistics.median(totals), 1),
             "p50_us": round(float(np.percentile(latencies, 50)) * 1e6, 1),
             "p99_us": round(float(np.percentile(latencies, 99)) * 1e6, 1),
+            "passes": passes,
             "gc": "on",
         }
     return results

@@ -10,6 +10,7 @@ interpreter's start and the imports are reported too.
 
 from __future__ import annotations
 
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -71,10 +72,15 @@ def replay_through_detect(path: Path) -> float:
     return time.perf_counter() - start
 
 
-def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:
+#: In-process passes over the recording (see :data:`app.bench.recognizer.PASSES`).
+PASSES = 3
+
+
+def bench_replay(seconds: float = 600.0, bodies: int = 1, passes: int = PASSES) -> dict[str, Any]:
     """``{"frames_per_s", "parse_frames_per_s", "frames", "recording_s", "file_mb", ...}``.
 
-    ``frames_per_s`` is measured in this process (the engine of ``detect``); ``command_s`` is
+    ``frames_per_s`` is measured in this process (the engine of ``detect``, the fastest of
+    ``passes`` passes; ``frames_per_s_median`` the median pass); ``command_s`` is
     the whole command in a fresh interpreter (start-up, imports and all), and ``startup_s`` the
     same command on a recording without frames: what every ``pointbot detect`` pays first.
     """
@@ -82,10 +88,13 @@ def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:
         path = Path(tmp) / "replay.jsonl"
         frames = write_recording(path, seconds, bodies)
         size_mb = path.stat().st_size / 1e6
-        start = time.perf_counter()
-        parsed = sum(1 for _ in read_frames(path))
-        parse_s = time.perf_counter() - start
-        total_s = replay_through_detect(path)
+        parse_times, replay_times = [], []
+        for _ in range(passes):  # the fastest pass: another job's burst slows only one
+            start = time.perf_counter()
+            parsed = sum(1 for _ in read_frames(path))
+            parse_times.append(time.perf_counter() - start)
+            replay_times.append(replay_through_detect(path))
+        parse_s, total_s = min(parse_times), min(replay_times)
         empty = Path(tmp) / "empty.jsonl"
         empty.write_text(encode_header() + "\n", encoding="utf-8")
         startup_s = _command_s(empty)
@@ -96,6 +105,8 @@ def bench_replay(seconds: float = 600.0, bodies: int = 1) -> dict[str, Any]:
         "recording_s": seconds,
         "file_mb": round(size_mb, 2),
         "frames_per_s": round(frames / total_s, 1),
+        "frames_per_s_median": round(frames / statistics.median(replay_times), 1),
+        "passes": passes,
         "seconds": round(total_s, 6),
         "realtime_factor": round(seconds / total_s, 1),
         "parse_frames_per_s": round(parsed / parse_s, 1),
