@@ -71,11 +71,13 @@ def implausibilities(
     """
     tracked = (tracking == TRACKED).sum(axis=1)  # (B,)
     offsets = joints[:, _BONE_A] - joints[:, _BONE_B]  # (B, 5, 3)
-    lengths = np.sqrt((offsets * offsets).sum(axis=2))  # (B, 5), NaN where a joint is absent
+    squared = (offsets * offsets).sum(axis=2)  # (B, 5), NaN where a joint is absent
     low = np.array([config.min_torso_m] + [config.min_arm_bone_m] * 4) + _MARGIN_M
     high = np.array([config.max_torso_m] + [config.max_arm_bone_m] * 4) - _MARGIN_M
-    inside = np.isnan(lengths) | ((lengths > low) & (lengths < high))
-    clear = (inside.all(axis=1) & (tracked >= config.min_tracked_joints)).tolist()
+    middle, half = (high * high + low * low) / 2.0, (high * high - low * low) / 2.0
+    # Outside (low, high) in squares; a NaN length compares False, so a missing bone passes.
+    outside = (np.abs(squared - middle) >= half).any(axis=1)
+    clear = (~outside & (tracked >= config.min_tracked_joints)).tolist()
     counts = tracked.tolist()
     return [
         None if ok else implausibility(body_rows, count, config)
