@@ -215,3 +215,18 @@ def test_streams_of_lines_come_out_the_same_with_or_without_the_fast_path(frames
     with _without_fast_path():
         full = outcome()
     assert fast == full
+
+
+def test_read_frames_hands_over_every_frame_before_a_bad_line(tmp_path) -> None:
+    from app.pipeline.skeleton import Body, Frame
+
+    body = Body.from_arrays("1", np.arange(75, dtype=float).reshape(25, 3) / 100.0)
+    lines = [frame_format.encode_frame(Frame(k / 30.0, (body,))) for k in range(150)]
+    lines.insert(100, '{"t": "soon"}')
+    path = tmp_path / "r.jsonl"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    seen = []
+    with pytest.raises(FrameFormatError, match="line 101: 't' must be a number"):
+        for frame in frame_format.read_frames(path):
+            seen.append(frame.t)
+    assert seen == [k / 30.0 for k in range(100)]
