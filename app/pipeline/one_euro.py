@@ -37,7 +37,7 @@ class OneEuroFilter:
 
     def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
         """The filtered joints at time ``t`` (a new array; the input is not modified)."""
-        if self._x is None or self._t is None or self._x.shape != x.shape:
+        if self._x is None or self._t is None or self._dx is None or self._x.shape != x.shape:
             return self._restart(t, x)
         dt = t - self._t
         if not dt > 0.0:
@@ -86,7 +86,9 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
     first = filters[0]
     params = (first.min_cutoff_hz, first.beta, first.d_cutoff_hz)
     for i, (f, x) in enumerate(zip(filters, xs, strict=True)):
-        steady = f._x is not None and f._t is not None and f._x.shape == x.shape
+        steady = (
+            f._x is not None and f._dx is not None and f._t is not None and f._x.shape == x.shape
+        )
         if steady and t - f._t > 0.0 and (f.min_cutoff_hz, f.beta, f.d_cutoff_hz) == params:
             together.append(i)
         else:

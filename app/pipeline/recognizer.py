@@ -252,7 +252,7 @@ class Recognizer:
             return {}
         # Only a hand near shoulder height can start a gesture; most frames have none.
         band = det.tolerance_m
-        candidates = [
+        candidates: list[tuple[int, Side, int]] = [
             (i, side, hand)
             for i, tr in enumerate(people)
             for side, hand, shoulder in _HAND_SHOULDER
@@ -263,7 +263,7 @@ class Recognizer:
         # Everyone plausible (the usual case): the frame's joints are already stacked.
         everyone = len(people) == len(tracks)
         hits = hands_touching(
-            self._joints if everyone else [tr.joints for tr in people],  # type: ignore[misc]
+            self._joints if everyone else [tr.joints for tr in people if tr.joints is not None],
             [i for i, _, _ in candidates],
             [hand for _, _, hand in candidates],
             det.contact_distance_m,
