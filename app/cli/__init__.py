@@ -9,11 +9,19 @@ imports a command's module only when that command is resolved (run, or asked for
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import click
 import typer
-from typer.core import TyperGroup
+from typer.core import TyperCommand, TyperGroup
+
+# typer (0.20 on) vendors its own click as typer._click: commands must be of its kind.
+if TYPE_CHECKING:
+    from typer import _click as click
+else:
+    try:
+        from typer import _click as click
+    except ImportError:  # an older typer uses click itself
+        import click
 
 #: command name -> (module that registers it, the one-line help ``pointbot --help`` lists).
 #: The help line must match the first line of the command's docstring (a test checks).
@@ -84,7 +92,7 @@ class LazyCommandGroup(TyperGroup):
         if cmd_name not in COMMANDS:
             return None
         # Listing only (``pointbot --help``): a placeholder with the one-line help.
-        return click.Command(cmd_name, help=COMMANDS[cmd_name][1])
+        return TyperCommand(cmd_name, help=COMMANDS[cmd_name][1])
 
     def format_help(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         """The root's help, without importing a command module or typer's markdown renderer."""
@@ -100,7 +108,7 @@ class LazyCommandGroup(TyperGroup):
         elif args and args[0] not in COMMANDS:
             # Let typer suggest a close name from every command, loaded or not.
             for name in COMMANDS:
-                self.commands.setdefault(name, click.Command(name, help=COMMANDS[name][1]))
+                self.commands.setdefault(name, TyperCommand(name, help=COMMANDS[name][1]))
         return super().resolve_command(ctx, args)
 
 

@@ -10,14 +10,23 @@ command's own ``--help`` still comes from typer.
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
-import click
 from rich import box
 from rich.console import Console
 from rich.padding import Padding
 from rich.panel import Panel
 from rich.table import Table
 from rich.text import Text
+
+# typer (0.20 on) vendors its own click as typer._click: commands must be of its kind.
+if TYPE_CHECKING:
+    from typer import _click as click
+else:
+    try:
+        from typer import _click as click
+    except ImportError:  # an older typer uses click itself
+        import click
 
 #: The width typer uses (it honours the same environment variables).
 _WIDTH = int(os.environ["TERMINAL_WIDTH"]) if os.environ.get("TERMINAL_WIDTH") else None

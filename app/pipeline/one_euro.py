@@ -87,9 +87,13 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
     params = (first.min_cutoff_hz, first.beta, first.d_cutoff_hz)
     for i, (f, x) in enumerate(zip(filters, xs, strict=True)):
         steady = (
-            f._x is not None and f._dx is not None and f._t is not None and f._x.shape == x.shape
+            f._x is not None
+            and f._dx is not None
+            and f._t is not None
+            and f._x.shape == x.shape
+            and t - f._t > 0.0
         )
-        if steady and t - f._t > 0.0 and (f.min_cutoff_hz, f.beta, f.d_cutoff_hz) == params:
+        if steady and (f.min_cutoff_hz, f.beta, f.d_cutoff_hz) == params:
             together.append(i)
         else:
             out[i] = f(t, x)
