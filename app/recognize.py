@@ -12,7 +12,6 @@ each other.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +19,7 @@ from typing import TextIO
 
 from app.config import PointbotConfig
 from app.device.recordings import RecordingFormat, read_recording
+from app.jsonio import dumps
 from app.pipeline.events import PointingStarted, RecognizerEvent
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Frame
@@ -88,5 +88,5 @@ def write_events(
         summary.bodies.update(b.id for b in frame.bodies)
         for event in events:
             summary.pointing += isinstance(event, PointingStarted)
-            out.write(json.dumps({**event.to_json(), "source": path.name}) + "\n")
+            out.write(dumps({**event.to_json(), "source": path.name}) + "\n")
     return summary

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import json
 from typing import Any
 
 from fastapi import APIRouter, FastAPI, Query, WebSocket
 
 from app.api.deps import RuntimeDep
 from app.api.models import EventsOut
+from app.jsonio import dumps
 from app.live.bus import EventRecord
 from app.pipeline.events import event_json_schema
 
@@ -84,7 +84,7 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
     try:
         if since is not None:
             for record in runtime.bus.since(since, 100_000):
-                await socket.send_text(json.dumps(record.to_json()))
+                await socket.send_text(dumps(record.to_json()))
                 sent = record.id
         while True:
             record = await queue.get()
@@ -95,7 +95,7 @@ async def ws_events(socket: WebSocket, runtime: RuntimeDep, since: int | None = 
                 break
             if record.id <= sent:
                 continue
-            await socket.send_text(json.dumps(record.to_json()))
+            await socket.send_text(dumps(record.to_json()))
             sent = record.id
     except Exception:  # the client went away mid-send: nothing left to do for it
         pass

@@ -21,6 +21,7 @@ BENCHMARKS: dict[str, str] = {
     "sim": "app.bench.sim:bench_sim",
     "camera": "app.bench.camera:bench_camera",
     "fanout": "app.bench.fanout:bench_fanout",
+    "cli": "app.bench.cli:bench_cli",
 }
 
 

@@ -29,6 +29,13 @@ from typing import Any
 
 import numpy as np
 
+from app.device.frame_fast import fast_body, fast_frame, fast_line
+from app.device.frame_limits import (
+    MAX_ABS_COORD_M,
+    MAX_BODIES,
+    MAX_BODY_ID_CHARS,
+    MAX_LINE_BYTES,
+)
 from app.device.joint_sets import (
     JOINT_SETS,
     NATIVE_UNITS,
@@ -36,17 +43,11 @@ from app.device.joint_sets import (
     target_index,
     to_kinect_v2_space,
 )
+from app.jsonio import dumps, loads
 from app.pipeline.skeleton import JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
 
 FORMAT_NAME = "pointbot-frames"
 FORMAT_VERSION = 1
-#: Lines longer than this are rejected before parsing (a frame of 6 bodies is about 10 kB).
-MAX_LINE_BYTES = 256 * 1024
-MAX_BODIES = 16
-MAX_BODY_ID_CHARS = 64
-#: Coordinates beyond this many metres from the sensor are not a person: most likely millimetres
-#: sent as metres.
-MAX_ABS_COORD_M = 20.0
 
 
 class FrameFormatError(ValueError):
@@ -109,7 +110,7 @@ def decode_json(text: str | bytes, where: str) -> Any:
     if len(text) > MAX_LINE_BYTES:
         raise FrameFormatError(where, f"line is {len(text)} bytes, over the {MAX_LINE_BYTES} limit")
     try:
-        return json.loads(text)
+        return loads(text)
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
         raise FrameFormatError(where, f"malformed JSON: {error}") from None
 
@@ -124,6 +125,9 @@ def parse_frame_line(
 
 def frame_from_obj(obj: Any, where: str = "frame", header: Header = Header()) -> Frame:
     """Validates a decoded frame object and converts it into a :class:`Frame`."""
+    fast = fast_frame(obj, header)
+    if fast is not None:
+        return fast
     if not isinstance(obj, dict):
         raise FrameFormatError(where, f"a frame must be a JSON object, got {type(obj).__name__}")
     unknown = set(obj) - {"t", "bodies", "joint_set", "units"}
@@ -156,6 +160,14 @@ def frame_from_obj(obj: Any, where: str = "frame", header: Header = Header()) ->
 
 
 def _body_from_obj(obj: Any, where: str, header: Header) -> Body:
+    fast = fast_body(obj, header)
+    if fast is not None:
+        return fast
+    return _validated_body(obj, where, header)
+
+
+def _validated_body(obj: Any, where: str, header: Header) -> Body:
+    """The full validator: every rule checked joint by joint, each error located and worded."""
     if not isinstance(obj, dict):
         raise FrameFormatError(where, "a body must be a JSON object")
     unknown = set(obj) - {"id", "joints", "tracking"}
@@ -226,20 +238,21 @@ def frame_to_obj(frame: Frame) -> dict[str, Any]:
     """A frame as its JSON object, Kinect v2 names in metres (absent joints left out)."""
     bodies = []
     for body in frame.bodies:
-        present = ~np.isnan(body.joints[:, 0])
-        joints = {JOINT_NAMES[i]: body.joints[i].tolist() for i in np.flatnonzero(present)}
-        tracking = {JOINT_NAMES[i]: int(body.tracking[i]) for i in np.flatnonzero(present)}
+        present = np.flatnonzero(~np.isnan(body.joints[:, 0])).tolist()
+        rows, states = body.joints.tolist(), body.tracking.tolist()
+        joints = {JOINT_NAMES[i]: rows[i] for i in present}
+        tracking = {JOINT_NAMES[i]: states[i] for i in present}
         bodies.append({"id": body.id, "joints": joints, "tracking": tracking})
     return {"t": frame.t, "bodies": bodies}
 
 
 def encode_frame(frame: Frame) -> str:
     """One frame as one JSON line (without the newline); floats round-trip exactly."""
-    return json.dumps(frame_to_obj(frame), separators=(",", ":"))
+    return dumps(frame_to_obj(frame))
 
 
 def encode_header(header: Header = Header()) -> str:
-    return json.dumps(header.to_obj(), separators=(",", ":"))
+    return dumps(header.to_obj())
 
 
 def iter_frames(
@@ -260,6 +273,11 @@ def iter_frames(
     for line_no, line in enumerate(lines, start=1):
         stripped = line.strip()
         if not stripped:
+            continue
+        frame = fast_line(stripped, current) if line_no > 1 or header is not None else None
+        if frame is not None and frame.t > last_t:
+            last_t = frame.t
+            yield frame
             continue
         where = f"{prefix}line {line_no}"
         terminated = line.endswith(b"\n") if isinstance(line, bytes) else line.endswith("\n")
@@ -284,7 +302,31 @@ def iter_frames(
 def read_frames(
     path: str | Path, on_warning: Callable[[str], None] | None = None
 ) -> Iterator[Frame]:
-    """Reads a JSONL recording lazily; errors name the file and line."""
+    """Reads a JSONL recording lazily, a block of frames at a time; errors name file and line.
+
+    Parsing :data:`READ_BLOCK` frames, then handing them over one by one, keeps the parser's
+    and the consumer's code and data hot in turn (measured 10-20 % faster on a replay than
+    alternating frame by frame). Frames before a bad line are still handed over before its
+    error.
+    """
     path = Path(path)
-    with path.open("r", encoding="utf-8", newline="") as handle:
-        yield from iter_frames(handle, source=str(path), on_warning=on_warning)
+    # Bytes, not text: orjson decodes UTF-8 itself, and a bad byte is one line's located error.
+    with path.open("rb") as handle:
+        frames = iter_frames(handle, source=str(path), on_warning=on_warning)
+        while True:
+            block: list[Frame] = []
+            try:
+                for frame in frames:
+                    block.append(frame)
+                    if len(block) == READ_BLOCK:
+                        break
+            except FrameFormatError:
+                yield from block
+                raise
+            if not block:
+                return
+            yield from block
+
+
+#: Frames parsed ahead by :func:`read_frames` (about 70 kB of frames of one body).
+READ_BLOCK = 64

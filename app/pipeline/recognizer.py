@@ -33,6 +33,7 @@ import numpy as np
 
 from app.config import PointbotConfig
 from app.pipeline.arm import may_point
+from app.pipeline.contacts import hands_touching
 from app.pipeline.events import (
     OperatorChanged,
     PointingEnded,
@@ -45,8 +46,8 @@ from app.pipeline.events import (
 )
 from app.pipeline.leveling import Leveler, TiltEstimator, spine_of
 from app.pipeline.map_frame import SensorPose, map_fields
-from app.pipeline.one_euro import OneEuroFilter
-from app.pipeline.plausibility import count_tracked, implausibility
+from app.pipeline.one_euro import OneEuroFilter, filter_together
+from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
 from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
 from app.pipeline.skeleton import Body, Frame, Joint
 
@@ -120,6 +121,8 @@ class Recognizer:
         self._operator: str | None = None
         self._t: float | None = None
         self._leveler = Leveler()
+        self._joints = np.empty((0, 25, 3))
+        """This frame's (filtered) joints of every body, stacked in frame order."""
 
     @property
     def config(self) -> PointbotConfig:
@@ -178,8 +181,8 @@ class Recognizer:
             track = self._tracks.get(body.id)
             if track is None:
                 track = self._tracks[body.id] = BodyTrack(body.id, t, t)
-            self._observe(track, body, t)
             tracks.append(track)
+        self._observe(tracks, frame.bodies, t)
         self._level_tracks(t, tracks)
         contacts = self._contacts(tracks)
         for track in tracks:
@@ -253,30 +256,49 @@ class Recognizer:
             gesture=(_gesture_view(gesture, self._operator) if gesture is not None else None),
         )
 
-    def _observe(self, track: BodyTrack, body: Body, t: float) -> None:
-        """Filters the body's joints and judges whether it is a plausible person."""
+    def _observe(self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float) -> None:
+        """Filters the bodies' joints (all together) and judges whether each is a person."""
         config = self._config
-        joints = body.joints
         if config.filter.enabled:
-            if track.filter is None:
-                track.filter = OneEuroFilter()
-                self._tune(track.filter)
-            joints = track.filter(t, joints)
-        elif track.filter is not None:
-            track.filter = None
-        track.last_seen_t = t
-        track.lost_reported = False
-        track.joints, track.tracking = joints, body.tracking
+            for track in tracks:
+                if track.filter is None:
+                    track.filter = OneEuroFilter()
+                    self._tune(track.filter)
+            filters = [track.filter for track in tracks if track.filter is not None]
+            filtered = filter_together(filters, t, [body.joints for body in bodies])
+        else:
+            for track in tracks:
+                track.filter = None
+            filtered = np.array([body.joints for body in bodies])
+        self._joints = filtered
         # Levelled by the rotation in force (the tilt estimate moves slowly); _level_tracks
         # redoes it in the rare frame where the rotation changes. Plausibility is rotation-free.
         level = self._leveler.rotation
-        track.rows = (joints @ level.T).tolist() if level is not None else joints.tolist()
-        track.states = body.tracking.tolist()
-        track.rejected = (
-            implausibility(track.rows, count_tracked(track.states), config.body)
-            if config.body.check_plausibility
-            else None
-        )
+        levelled = filtered @ level.T if level is not None and bodies else filtered
+        joints_rows = levelled.tolist()  # (B, 25, 3) as lists in one call, for the detectors
+        states_rows: list[list[int]] | None = None
+        if not config.body.check_plausibility:
+            verdicts: list[str | None] = [None] * len(tracks)
+        elif len(tracks) > 1:  # one array pass for the crowd
+            tracking = np.array([body.tracking for body in bodies])
+            verdicts = implausibilities(levelled, tracking, joints_rows, config.body)
+            states_rows = tracking.tolist()
+        else:
+            states_rows = [body.tracking.tolist() for body in bodies]
+            verdicts = [
+                implausibility(rows, count_tracked(states), config.body)
+                for rows, states in zip(joints_rows, states_rows, strict=True)
+            ]
+        if states_rows is None:
+            states_rows = [body.tracking.tolist() for body in bodies]
+        for track, body, joints, rows, states, verdict in zip(
+            tracks, bodies, filtered, joints_rows, states_rows, verdicts, strict=True
+        ):
+            track.last_seen_t = t
+            track.lost_reported = False
+            track.joints, track.tracking = joints, body.tracking
+            track.rows, track.states = rows, states
+            track.rejected = verdict
 
     def _level_tracks(self, t: float, tracks: list[BodyTrack]) -> None:
         """Turns this frame's joints into the world's vertical frame (``sensor.level``)."""
@@ -328,16 +350,14 @@ class Recognizer:
         ]
         if not candidates:
             return {}
-        # Absent joints move far away instead of poisoning the minimum with NaN.
-        joints = np.nan_to_num(
-            np.stack([tr.joints for tr in people if tr.joints is not None]), nan=1e6
-        )  # (N, 25, 3)
-        owners = [i for i, _, _ in candidates]
-        points = joints[owners, [hand for _, _, hand in candidates]]  # (M, 3)
-        offsets = joints[None] - points[:, None, None]  # (M, N, 25, 3)
-        nearest = (offsets * offsets).sum(axis=-1).min(axis=-1)  # (M, N)
-        nearest[np.arange(len(candidates)), owners] = np.inf
-        hits = (nearest < det.contact_distance_m**2).any(axis=-1).tolist()
+        # Everyone plausible (the usual case): the frame's joints are already stacked.
+        everyone = len(people) == len(tracks)
+        hits = hands_touching(
+            self._joints if everyone else [tr.joints for tr in people if tr.joints is not None],
+            [i for i, _, _ in candidates],
+            [hand for _, _, hand in candidates],
+            det.contact_distance_m,
+        )
         contacts: dict[str, set[Side]] = {}
         for (i, side, _), hit in zip(candidates, hits, strict=True):
             if hit:
