@@ -38,7 +38,7 @@ from app.frame_format import (
 from app.ingest_link import IngestError, submit_obj, supports_ingest
 from app.pipeline.recognizer import BodyView
 from app.pipeline.skeleton import JOINT_NAMES
-from app.runtime import Runtime
+from app.runtime import EVENT_HISTORY, Runtime
 
 #: The largest request body ``POST /api/frames`` accepts (a batch of frames as a JSON array or
 #: JSON Lines); one frame is at most ``MAX_LINE_BYTES``.
@@ -399,12 +399,22 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
 
     @api.get("/api/events", response_model=EventsOut, tags=["events"])
     def events(
-        since: int = Query(0, ge=0, description="Return events with id greater than this."),
-        limit: int = Query(100, ge=1, le=1000),
+        since: int | None = Query(
+            None,
+            ge=0,
+            description="Page forward: the events with id greater than this, oldest first. "
+            "Without it, the newest `limit` events.",
+        ),
+        limit: int = Query(100, ge=1, le=EVENT_HISTORY, description="At most this many."),
     ) -> EventsOut:
-        """The bounded event history, oldest first; ids increase by one per event."""
+        """The bounded event history (oldest first in the list); ids increase by one per event.
+
+        Without ``since`` it is the newest ``limit`` events, what a client joining late wants;
+        ``limit`` reaches the whole history, and ``since`` pages through it from any id.
+        """
+        found = runtime.bus.latest(limit) if since is None else runtime.bus.since(since, limit)
         return EventsOut(
-            events=runtime.bus.since(since, limit),
+            events=found,
             last_id=runtime.bus.last_id,
             oldest_id=runtime.bus.oldest_id,
         )

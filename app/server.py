@@ -16,6 +16,7 @@ silently moves to a free port, so the URLs printed are built from ``get_port()``
 from __future__ import annotations
 
 import contextlib
+import errno
 import gc
 import logging
 import socket
@@ -166,19 +167,13 @@ def start_server(
     """Starts the pipeline, uvicorn (REST, WebSockets, landing page) and viser (3D view).
 
     ``port=0`` / ``viser_port=0`` pick free ports; ``viser_port=None`` runs without the 3D view
-    (API-only benchmarks). Returns once both servers accept connections. Raises OSError when
-    ``port`` is taken (uvicorn does not move; viser does, and the real port is reported).
+    (API-only benchmarks). Returns once both servers accept connections. A taken ``port``
+    moves to the next free one, like viser's; :class:`PortsTaken` when none of them is free.
     """
     api, runtime = build_app(
         config, source, robot=robot, file=file, realtime=realtime, recordings_dir=recordings_dir
     )
-    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    try:
-        sock.bind((host, port))
-    except OSError:
-        sock.close()
-        raise
+    sock = bind_api_socket(host, port)
     bound_port = sock.getsockname()[1]
     running = RunningServer(api, runtime, host, bound_port, None)
     try:
@@ -225,6 +220,40 @@ def start_server(
     # pause every thread for tens of ms on this heap, short (the ingest latency's p99).
     gc.freeze()
     return running
+
+
+#: How many ports after the requested one the API tries, as viser does for the 3D view.
+PORT_TRIES = 20
+
+
+class PortsTaken(OSError):
+    """Neither the requested API port nor the next :data:`PORT_TRIES` - 1 could be bound."""
+
+
+def bind_api_socket(host: str, port: int, tries: int = PORT_TRIES) -> socket.socket:
+    """A socket bound to ``port`` or, when that is taken, the next free one (``0``: any free).
+
+    A second ``pointbot serve`` thus starts beside the first instead of failing, as viser does
+    for its own port; the CLI prints the port it got.
+    """
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    candidates = [0] if port == 0 else range(port, min(port + tries, 65536))
+    last: OSError | None = None
+    for candidate in candidates:
+        sock = socket.socket(family, socket.SOCK_STREAM)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            sock.bind((host, candidate))
+        except OSError as error:
+            sock.close()
+            last = error
+            if error.errno not in (errno.EADDRINUSE, errno.EACCES):
+                break  # e.g. an address not on this machine: the next port will not help
+            continue
+        return sock
+    span = f"{port}" if port == 0 or tries == 1 else f"{port}-{port + tries - 1}"
+    reason = last.strerror if last is not None and last.strerror else str(last)
+    raise PortsTaken(f"cannot serve the API on {host}:{span}: {reason}")
 
 
 def _url_host(host: str) -> str:

@@ -11,7 +11,9 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from app.cli.errors import report
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
+from app.cli.tables import COMPACT
 from app.device.recordings import RecordingFormat, read_recording
 from app.frame_format import FrameFormatError
 from app.pipeline.recognizer import Recognizer
@@ -39,9 +41,12 @@ def detect(
     """
     config = build_config(config_file, preset, overrides)
     err = Console(stderr=True)
-    summary = Table(title=f"pointbot detect (preset {config.preset})", title_justify="left")
-    for column in ("file", "frames", "seconds", "bodies", "pointing", "per minute"):
-        summary.add_column(column, justify="left" if column == "file" else "right")
+    summary = Table(
+        title=f"pointbot detect (preset {config.preset})", title_justify="left", **COMPACT
+    )
+    summary.add_column("file", no_wrap=True)  # a file name is never cut
+    for column in ("frames", "seconds", "bodies", "pointing", "per min"):
+        summary.add_column(column, justify="right", no_wrap=True)
     out = sys.stdout
     failed = False
     for path in files:
@@ -61,7 +66,7 @@ def detect(
                     pointing += event["type"] == "pointing_started"
                     out.write(json.dumps({**event, "source": path.name}) + "\n")
         except (FrameFormatError, OSError, ValueError) as error:
-            err.print(f"[red]error:[/red] {error}", highlight=False, soft_wrap=True)
+            report(str(error))
             failed = True
             continue
         seconds = (last_t - first_t) if first_t is not None and last_t is not None else 0.0
@@ -75,6 +80,6 @@ def detect(
             f"{per_minute:.2f}",
         )
     out.flush()
-    err.print(summary)
-    if failed:
+    if failed:  # the errors above are the last word: no table that looks like a result
         raise typer.Exit(code=2)
+    err.print(summary)

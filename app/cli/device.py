@@ -23,6 +23,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
+from app.cli.errors import connection_fix, fail, require_recording
 from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
 from app.device.source import EndOfStream, open_source_spec, parse_source_spec
@@ -199,7 +200,8 @@ def send(
         str,
         typer.Option(
             "--url",
-            help="Server ingest URL: http://HOST:PORT[/api/frames] or ws://HOST:PORT[/ws/frames].",
+            help="Server ingest URL: ws://HOST:PORT or http://HOST:PORT (the paths /ws/frames "
+            "and /api/frames are added when absent).",
         ),
     ] = "ws://127.0.0.1:8000/ws/frames",
     speed: Annotated[float, typer.Option("--speed", help="Playback speed factor.")] = 1.0,
@@ -221,6 +223,7 @@ def send(
     """Streams a recording to a running server, as an external tracker would."""
     if speed <= 0:
         raise typer.BadParameter("--speed must be positive")
+    require_recording(file)
     try:
         kind, full_url = endpoint(url)
     except ValueError as error:
@@ -245,9 +248,10 @@ def send(
             sent, rejected = _send_http(full_url, frames(), batch)
     except KeyboardInterrupt:
         err.print("interrupted")
+    except ConnectionError as error:
+        fail(f"{full_url}: {_reason(error)}", connection_fix(full_url))
     except (FrameFormatError, OSError, ValueError) as error:
-        err.print(f"[red]error:[/red] {escape(str(error))}", highlight=False)
-        raise typer.Exit(2) from None
+        fail(str(error))
     err.print(f"sent {sent} frames to {full_url}" + (f", {rejected} rejected" if rejected else ""))
     if rejected:
         raise typer.Exit(1)
@@ -279,7 +283,13 @@ def _send_ws(url: str, frames: Iterator[Frame]) -> tuple[int, int]:
                     _warn(f"server rejected: {answer.get('where', '')} {answer.get('message')}")
 
     try:
-        with connect(url, open_timeout=5.0) as ws:
+        ws_connection = connect(url, open_timeout=5.0)
+    except OSError as error:  # refused, unreachable, no such host, timed out
+        raise ConnectionError(_reason(error)) from None
+    except WebSocketException as error:  # something answers, but not pointbot's ingest
+        raise ConnectionError(f"not a pointbot ingest WebSocket ({error})") from None
+    try:
+        with ws_connection as ws:
             for frame in frames:
                 ws.send(encode_frame(frame))
                 sent += 1
@@ -288,6 +298,15 @@ def _send_ws(url: str, frames: Iterator[Frame]) -> tuple[int, int]:
     except WebSocketException as error:
         raise OSError(f"{url}: {error}") from None
     return sent, rejected
+
+
+def _reason(error: BaseException) -> str:
+    """An OSError in words, without its ``[Errno N]`` prefix."""
+    if isinstance(error, ConnectionRefusedError):
+        return "connection refused (no server listening there)"
+    if isinstance(error, OSError) and error.strerror:
+        return error.strerror[0].lower() + error.strerror[1:]
+    return str(error)
 
 
 def _send_http(url: str, frames: Iterator[Frame], batch: int) -> tuple[int, int]:
@@ -309,7 +328,10 @@ def _send_http(url: str, frames: Iterator[Frame], batch: int) -> tuple[int, int]
             detail = error.read().decode("utf-8", "replace")[:500]
             raise OSError(f"{url}: HTTP {error.code}: {detail}") from None
         except urllib.error.URLError as error:
-            raise OSError(f"{url}: {error.reason}") from None
+            reason = error.reason
+            raise ConnectionError(
+                _reason(reason) if isinstance(reason, OSError) else str(reason)
+            ) from None
         sent += len(pending)
         try:
             result = json.loads(reply)

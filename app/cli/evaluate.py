@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from app.cli.tables import compact
 from app.config import PRESETS
 from app.device.recordings import RecordingFormat
 from app.evaluation.negatives import evaluate_negatives
@@ -76,7 +77,7 @@ def _progress(console: Console, total: int, description: str) -> Iterator[_LazyP
 
 
 def _stdout_console() -> Console:
-    """Tables need ~110 columns; a pipe or file would otherwise get rich's 80."""
+    """Tables are drawn compact (they fit 80 columns); a pipe or file gets 120 for the notes."""
     out = Console()
     return out if out.is_terminal else Console(width=120)
 
@@ -159,9 +160,9 @@ def accuracy(
         return
     out = _stdout_console()
     if compare:
-        out.print(compare_table(runs))
+        out.print(compact(compare_table(runs), out.width))
         return
-    out.print(accuracy_table(runs[0]))
+    out.print(compact(accuracy_table(runs[0]), out.width))
     for line in target_lines(runs[0]):
         out.print(line)
 
@@ -197,4 +198,5 @@ def negatives(
     if as_json:
         print(json.dumps(result, indent=2))
         return
-    _stdout_console().print(negatives_table(result))
+    out = _stdout_console()
+    out.print(compact(negatives_table(result), out.width))

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import difflib
 import json
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from app.config import PRESETS, PointbotConfig
 
@@ -58,7 +59,12 @@ def build_config(
 def _override(item: str) -> dict[str, Any]:
     key, sep, raw = item.partition("=")
     if not sep or not key:
-        raise typer.BadParameter(f"expected KEY=VALUE, got {item!r}", param_hint="--set")
+        raise typer.BadParameter(
+            f"expected KEY=VALUE, got {item!r}, e.g. --set detection.hold_s=0.8",
+            param_hint="--set",
+        )
+    _check_key(key.strip())
+    key = key.strip()
     try:
         value: Any = json.loads(raw)
     except json.JSONDecodeError:
@@ -70,6 +76,52 @@ def _override(item: str) -> dict[str, Any]:
         node = node.setdefault(part, {})
     node[parts[-1]] = value
     return patch
+
+
+def _check_key(key: str) -> None:
+    """Rejects a key that names no setting, suggesting the closest one that does."""
+    model: type[BaseModel] = PointbotConfig
+    parts = key.split(".")
+    for depth, part in enumerate(parts):
+        fields = model.model_fields
+        if part not in fields:
+            prefix = ".".join(parts[:depth])
+            names = [f"{prefix}.{name}" if prefix else name for name in fields]
+            every = _all_keys()
+            close = [k for k in every if k.rsplit(".", 1)[-1] == part]
+            close = close or difflib.get_close_matches(key, every, n=1, cutoff=0.6)
+            close = close or difflib.get_close_matches(
+                f"{prefix}.{part}" if prefix else part, names, n=1, cutoff=0.4
+            )
+            hint = f"; did you mean {close[0]}?" if close else f"; known: {', '.join(names)}"
+            raise typer.BadParameter(f"{key}: no such setting{hint}", param_hint="--set")
+        annotation = fields[part].annotation
+        is_section = isinstance(annotation, type) and issubclass(annotation, BaseModel)
+        if depth < len(parts) - 1:
+            if not is_section:
+                raise typer.BadParameter(
+                    f"{key}: {'.'.join(parts[: depth + 1])} is a value, not a section",
+                    param_hint="--set",
+                )
+            model = annotation  # type: ignore[assignment]
+        elif is_section:
+            raise typer.BadParameter(
+                f"{key}: is a section; set one of its values, e.g. "
+                f"{key}.{next(iter(annotation.model_fields))}=...",  # type: ignore[union-attr]
+                param_hint="--set",
+            )
+
+
+def _all_keys() -> list[str]:
+    """Every settable dotted key, e.g. ``detection.hold_s``."""
+    keys: list[str] = []
+    for name, field in PointbotConfig.model_fields.items():
+        annotation = field.annotation
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            keys.extend(f"{name}.{sub}" for sub in annotation.model_fields)
+        else:
+            keys.append(name)
+    return keys
 
 
 def _validation_message(error: ValidationError) -> str:

@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
+from app.cli.errors import fail, require_recording
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
 
 
@@ -38,7 +39,10 @@ def serve(
     ] = None,
     host: Annotated[str, typer.Option("--host", help="Interface for both servers.")] = "127.0.0.1",
     port: Annotated[
-        int, typer.Option("--port", help="REST/WebSocket API and landing page.")
+        int,
+        typer.Option(
+            "--port", help="REST/WebSocket API and landing page (moves to a free port if taken)."
+        ),
     ] = 8000,
     viser_port: Annotated[
         int, typer.Option("--viser-port", help="3D view (viser moves to a free port if taken).")
@@ -51,7 +55,7 @@ def serve(
     ] = Path("recordings"),
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
-    from app.server import SERVE_SOURCES, start_server
+    from app.server import SERVE_SOURCES, PortsTaken, start_server
 
     console = Console(stderr=True)
     if source not in SERVE_SOURCES:
@@ -61,6 +65,8 @@ def serve(
         )
     if source == "replay" and file is None:
         raise typer.BadParameter("--source replay needs --file RECORDING", param_hint="--file")
+    if source == "replay" and file is not None:
+        require_recording(file, "--file")
     config = build_config(config_file, preset, overrides)
     try:
         server = start_server(
@@ -72,12 +78,10 @@ def serve(
             file=scenario if source == "scenario" else file,
             recordings_dir=recordings,
         )
-    except OSError as error:
-        console.print(f"[red]error:[/red] cannot serve on {host}:{port}: {error}")
-        raise typer.Exit(code=1) from None
-    except (ImportError, ValueError, RuntimeError) as error:
-        console.print(f"[red]error:[/red] {error}")
-        raise typer.Exit(code=1) from None
+    except PortsTaken as error:
+        fail(str(error), "stop the other server, or pass --port with a free port", code=1)
+    except (ImportError, ValueError, RuntimeError, OSError) as error:
+        fail(f"{source} source: {error}", code=1)
 
     stop = threading.Event()
 
@@ -85,13 +89,16 @@ def serve(
         stop.set()
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    print(f"pointbot {source}: API and landing page  {server.api_url}/", flush=True)
+    api_moved = f"  (port {port} was taken)" if port and server.port != port else ""
+    print(f"pointbot {source}: API and landing page  {server.api_url}/{api_moved}", flush=True)
     moved = (
         f"  (port {viser_port} was taken)" if viser_port and server.viser_port != viser_port else ""
     )
     print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
     print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
-    print("Ctrl-C stops.", flush=True)
+    print(
+        "Ctrl-C stops. (This terminal stays busy: run other commands in a second one.)", flush=True
+    )
     try:
         while not stop.wait(0.5):
             if not server.runtime.running:

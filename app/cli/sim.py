@@ -19,6 +19,7 @@ from rich.progress import Progress
 from rich.table import Table
 
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
+from app.cli.tables import COMPACT
 from app.robot_sim.experiment import RESULT_KEYS, TrialResult, run_experiment
 from app.robot_sim.map import DEFAULT_MAP, load_map
 
@@ -72,17 +73,30 @@ def sim(
 
 def _table(result: dict[str, Any], controller: str, map_name: str, seed: int) -> Table:
     table = Table(
-        title=f"pointbot sim: {controller} on {map_name}, seed {seed}", title_justify="left"
+        title=f"pointbot sim: {controller} on {map_name}, seed {seed}",
+        title_justify="left",
+        **COMPACT,
     )
     table.add_column("trial", justify="right")
     for key in RESULT_KEYS:
-        table.add_column(key, justify="right", overflow="fold")
+        table.add_column(HEADERS.get(key, key), justify="right", no_wrap=True)
     for row in result["trials"]:
         table.add_row(str(row["trial"]), *(_cell(row[key]) for key in RESULT_KEYS))
     mean = result["mean"]
     table.add_section()
     table.add_row("mean", *(_cell(mean[key]) for key in RESULT_KEYS), style="bold")
     return table
+
+
+#: Column headers: the paper's Table 3 columns, units in the header (the JSON keeps the keys).
+HEADERS = {
+    "completion_time_s": "time s",
+    "gestures": "gestures",
+    "wall_hits": "wall hits",
+    "success": "success",
+    "path_length": "path px",
+    "avg_speed": "speed px/s",
+}
 
 
 def _cell(value: Any) -> str:

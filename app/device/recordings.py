@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Literal
 
 from app.device.ntu import read_ntu
-from app.frame_format import read_frames
+from app.frame_format import FrameFormatError, read_frames
 from app.pipeline.skeleton import Frame
 
 RecordingFormat = Literal["auto", "jsonl", "ntu"]
@@ -42,7 +42,34 @@ def read_recording(
     fmt: RecordingFormat = "auto",
     on_warning: Callable[[str], None] | None = None,
 ) -> Iterator[Frame]:
-    """Frames of a recording, lazily; errors are ``FrameFormatError`` naming file and line."""
+    """Frames of a recording, lazily; errors are ``FrameFormatError`` naming file and line.
+
+    A file that is missing, unreadable or not text fails the same way, naming the file and what
+    to do, instead of a bare ``[Errno 2]`` or codec error.
+    """
     if recording_format(path, fmt) == "ntu":
-        return read_ntu(path)
-    return read_frames(path, on_warning=on_warning)
+        return _explained(path, read_ntu(path))
+    return _explained(path, read_frames(path, on_warning=on_warning))
+
+
+def _explained(path: str | Path, frames: Iterator[Frame]) -> Iterator[Frame]:
+    try:
+        yield from frames
+    except UnicodeDecodeError as error:
+        raise FrameFormatError(
+            str(path),
+            f"not a text recording (byte 0x{error.object[error.start]:02x} is not UTF-8); "
+            "expected pointbot JSONL frames or an NTU RGB+D .skeleton file",
+        ) from None
+    except FileNotFoundError:
+        raise FrameFormatError(
+            str(path), "no such file; check the path (recordings are .jsonl or .skeleton files)"
+        ) from None
+    except IsADirectoryError:
+        raise FrameFormatError(
+            str(path), "is a directory; pass the recordings in it, e.g. DIR/*.jsonl"
+        ) from None
+    except PermissionError:
+        raise FrameFormatError(str(path), "permission denied; check the file's mode") from None
+    except OSError as error:
+        raise FrameFormatError(str(path), f"cannot read: {error.strerror or error}") from None
