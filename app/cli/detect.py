@@ -13,7 +13,7 @@ from rich.table import Table
 
 from app.cli.errors import report
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
-from app.cli.tables import COMPACT
+from app.cli.tables import COMPACT, print_compact
 from app.device.recordings import RecordingFormat, read_recording
 from app.frame_format import FrameFormatError
 from app.pipeline.recognizer import Recognizer
@@ -82,4 +82,4 @@ def detect(
     out.flush()
     if failed:  # the errors above are the last word: no table that looks like a result
         raise typer.Exit(code=2)
-    err.print(summary)
+    print_compact(err, summary)

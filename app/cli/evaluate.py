@@ -14,7 +14,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from app.cli.tables import compact
+from app.cli.tables import print_compact
 from app.config import PRESETS
 from app.device.recordings import RecordingFormat
 from app.evaluation.negatives import evaluate_negatives
@@ -160,9 +160,9 @@ def accuracy(
         return
     out = _stdout_console()
     if compare:
-        out.print(compact(compare_table(runs), out.width))
+        print_compact(out, compare_table(runs))
         return
-    out.print(compact(accuracy_table(runs[0]), out.width))
+    print_compact(out, accuracy_table(runs[0]))
     for line in target_lines(runs[0]):
         out.print(line)
 
@@ -199,4 +199,4 @@ def negatives(
         print(json.dumps(result, indent=2))
         return
     out = _stdout_console()
-    out.print(compact(negatives_table(result), out.width))
+    print_compact(out, negatives_table(result))

@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from rich import box
+from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
@@ -36,7 +37,7 @@ def compact(table: Table, width: int = 80) -> Table:
         max((len(w) for w in str(column.header).split()), default=0) for column in table.columns
     ]
     widths = [max(c, h) for c, h in zip(cells, headers, strict=True)]
-    budget = width - 2 * (len(widths) - 1)  # the rule's space and one of padding
+    budget = width - (2 * len(widths) - 1)  # padding after each column, a rule between
     # Narrow the columns whose header is wider than their cells, biggest saving first.
     for index in sorted(range(len(widths)), key=lambda i: cells[i] - headers[i]):
         if sum(widths) <= budget:
@@ -47,3 +48,22 @@ def compact(table: Table, width: int = 80) -> Table:
         column.no_wrap = False
         column.overflow = "fold"
     return table
+
+
+def print_compact(console: Console, table: Table) -> None:
+    """Prints ``table`` compact; wider than the terminal only when a cell itself is wider.
+
+    Cells are never cut: a table whose cells alone exceed the terminal is drawn at its natural
+    width (the terminal wraps the lines; a pipe or file keeps them whole).
+    """
+    compact(table, console.width)
+    needed = sum(c.width or 0 for c in table.columns) + 2 * len(table.columns) - 1
+    if needed <= console.width:
+        console.print(table)
+        return
+    terminal = console.width
+    console.width = needed  # print() alone never goes beyond the console's width
+    try:
+        console.print(table)
+    finally:
+        console.width = terminal
