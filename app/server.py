@@ -31,10 +31,11 @@ from fastapi import FastAPI
 
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
-from app.demo_source import DemoSource, demo_restart_hook
 from app.device.source import FrameSource, open_source
-from app.runtime import Runtime
-from app.sim_link import SimulationLink
+from app.live.demo import DemoSource, demo_restart_hook
+from app.live.recording import RecordingManager
+from app.live.robot_link import SimulationLink
+from app.live.runtime import Runtime
 
 log = logging.getLogger("pointbot.server")
 
@@ -85,7 +86,9 @@ def build_app(
         source = make_source(name, config, link, file=file, realtime=realtime)
     else:
         name = getattr(source, "name", type(source).__name__)
-    runtime = Runtime(config, source, link, source_name=name, recordings_dir=recordings_dir)
+    runtime = Runtime(
+        config, source, link, source_name=name, recordings=RecordingManager(recordings_dir)
+    )
     if isinstance(source, DemoSource):
         demo = source
         runtime.on_config(lambda new, _origin: demo.control("config", new))
@@ -244,6 +247,7 @@ def bind_api_socket(host: str, port: int, tries: int = PORT_TRIES) -> socket.soc
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
             sock.bind((host, candidate))
+            sock.listen(2048)  # a port can be bound (SO_REUSEADDR) yet already listened on
         except OSError as error:
             sock.close()
             last = error

@@ -16,11 +16,11 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from app.cli.tables import print_compact
 from app.config import PRESETS
+from app.device.frame_format import FrameFormatError
 from app.device.recordings import RecordingFormat
 from app.evaluation.negatives import evaluate_negatives
 from app.evaluation.report import accuracy_table, compare_table, negatives_table, target_lines
 from app.evaluation.runs import RAY_METHODS, accuracy_config, compare_configs, prepare, run_accuracy
-from app.frame_format import FrameFormatError
 
 eval_app = typer.Typer(
     name="eval",

@@ -11,6 +11,7 @@ import typer
 from pydantic import BaseModel, ValidationError
 
 from app.config import PRESETS, PointbotConfig
+from app.validation import validation_message
 
 PresetOption = Annotated[
     str | None,
@@ -50,7 +51,7 @@ def build_config(
         for item in overrides or []:
             config = config.patched(_override(item))
     except ValidationError as error:
-        raise typer.BadParameter(_validation_message(error), param_hint="config") from None
+        raise typer.BadParameter(validation_message(error), param_hint="config") from None
     except (OSError, ValueError) as error:
         raise typer.BadParameter(str(error), param_hint="--config") from None
     return config
@@ -122,7 +123,3 @@ def _all_keys() -> list[str]:
         else:
             keys.append(name)
     return keys
-
-
-def _validation_message(error: ValidationError) -> str:
-    return "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in error.errors())
