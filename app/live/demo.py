@@ -46,6 +46,10 @@ ArmChoice = Literal["auto", "left", "right"]
 #: Where passers-by walk: across the view, behind the operator (camera x, z in metres).
 PASSER_PATH = ((-3.0, 3.4), (3.0, 3.4))
 MAX_PASSERS = 4
+#: How long the virtual operator keeps the arm up once the gesture is recognised (s): long
+#: enough for a watcher to see the ray (>= 2 s per gesture), where the experiments' operator
+#: lowers it after 0.4 s.
+DEMO_LINGER_S = 2.4
 #: How long a ghost (noise) skeleton stays in view (s).
 GHOST_S = 3.0
 
@@ -137,7 +141,9 @@ class DemoSource(PulledSource):
     def _operator_frame(self, t: float) -> Frame:
         if self.mode == "auto" and self.sim is not None:
             if self._guide is None or self.sim.t < self._guide_sim_t:
-                self._guide = HallwayOperator(self.sim, self.config, self._rng)
+                self._guide = HallwayOperator(
+                    self.sim, self.config, self._rng, linger_s=DEMO_LINGER_S
+                )
             self._guide_sim_t = self.sim.t
             return self._guide.frame(t)
         frame = self._manual.read()

@@ -92,7 +92,15 @@ class HallwayOperator:
     its events to the simulation, and step the simulation by ``1 / fps``.
     """
 
-    def __init__(self, sim: Simulation, config: PointbotConfig, rng: np.random.Generator) -> None:
+    def __init__(
+        self,
+        sim: Simulation,
+        config: PointbotConfig,
+        rng: np.random.Generator,
+        linger_s: float = LINGER_S,
+    ) -> None:
+        """``linger_s``: how long the arm stays up after recognition (the live demo holds it
+        longer, so that a watcher sees each gesture; the experiments use the default)."""
         self.sim = sim
         self.config = config
         self.robot = config.robot
@@ -108,7 +116,7 @@ class HallwayOperator:
         self._last_recovery: np.ndarray | None = None
         self._lookahead = self.robot.virtual_lookahead
         self.latency_s = self._gesture_latency()
-        self.hold_s = max(0.1, self.latency_s - RAISE_S + LINGER_S)
+        self.hold_s = max(0.1, self.latency_s - RAISE_S + linger_s)
         self.gestures: list[dict[str, float | str]] = []
 
     def _gesture_latency(self) -> float:

@@ -23,6 +23,7 @@ from app.config import PointbotConfig
 from app.pipeline.recognizer import BodyView, RecognizerState
 from app.pipeline.skeleton import BONES, INFERRED, NUM_JOINTS, Joint
 from app.scene.coords import camera_to_world
+from app.scene.labels import LABEL_SCALE
 from app.scene.meshes import cylinder, sphere
 
 MAX_BODIES = 8
@@ -31,8 +32,8 @@ MAX_BODIES = 8
 JOINT_RADIUS_M = 0.035
 HEAD_RADIUS_M = 0.085
 BAND_RADIUS_M = 0.35
-RAY_LENGTH_M = 4.0
-MAX_RAY_M = 8.0
+RAY_LENGTH_M = 2.2
+MAX_RAY_M = 3.0
 
 OPERATOR = np.array([255, 140, 0], np.uint8)
 PERSON = np.array([70, 150, 255], np.uint8)
@@ -87,6 +88,39 @@ def pointing_ray(view: BodyView, config: PointbotConfig) -> Ray | None:
         hits = False
     floor = np.array([end[0], end[1], 0.005])
     return Ray(start, end, floor, bool(hits))
+
+
+#: The last command's ray, once the gesture has ended: faded, kept until the next gesture.
+RAY_FADED = np.array([240, 175, 215], np.uint8)
+#: How long a body stays drawn as noise after the checks last refused it (s).
+NOISE_HOLD_S = 1.0
+
+
+class SteadyVerdicts:
+    """Which bodies the scene draws as noise: refused now, or within the last ``NOISE_HOLD_S``.
+
+    A sensor ghost is a jumble of joints that passes the plausibility checks in a frame now and
+    then; drawn by the per-frame verdict it flickers red and blue. The recognizer's verdict is
+    unchanged (it never lets such a body point); only its picture is steadied.
+    """
+
+    def __init__(self, hold_s: float = NOISE_HOLD_S) -> None:
+        self.hold_s = hold_s
+        self._refused: dict[str, tuple[float, str]] = {}
+
+    def update(self, state: RecognizerState) -> dict[str, str]:
+        """Body id -> the rejection reason, for the bodies to draw as noise in this frame."""
+        t = state.t if state.t is not None else 0.0
+        present = {b.id for b in state.bodies}
+        for body in state.bodies:
+            if body.rejected is not None:
+                self._refused[body.id] = (t, body.rejected)
+        self._refused = {
+            body_id: (when, reason)
+            for body_id, (when, reason) in self._refused.items()
+            if body_id in present and 0.0 <= t - when < self.hold_s
+        }
+        return {body_id: reason for body_id, (_, reason) in self._refused.items()}
 
 
 class BodiesLayer:
@@ -154,10 +188,18 @@ class BodiesLayer:
                 "",
                 position=(0.0, 0.0, 0.0),
                 visible=False,
-                font_screen_scale=0.8,
+                font_screen_scale=LABEL_SCALE,
             )
             for i in range(MAX_BODIES)
         ]
+        self.last_ray = server.scene.add_line_segments(
+            "/people/last_ray", np.zeros((1, 2, 3)), RAY_FADED, thickness=0.02
+        )
+        self._last_ray: Ray | None = None
+        self._last_ray_shown = False
+        self.verdicts = SteadyVerdicts()
+        self.noise: dict[str, str] = {}
+        """Body id -> reason, for the bodies drawn as noise in the last frame."""
         self._label_text = [""] * MAX_BODIES
         self._label_visible = [False] * MAX_BODIES
         self._cache: dict[str, np.ndarray] = {}
@@ -166,8 +208,9 @@ class BodiesLayer:
         self.last_rays: list[Ray] = []
 
     def update(self, state: RecognizerState, config: PointbotConfig) -> None:
+        self.noise = self.verdicts.update(state)
         views = [b for b in state.bodies if not b.stale] or list(state.bodies)
-        views.sort(key=lambda b: (not b.is_operator, b.rejected is not None, b.id))
+        views.sort(key=lambda b: (not b.is_operator, b.id in self.noise, b.id))
         self.hidden = max(0, len(views) - MAX_BODIES)
         views = views[:MAX_BODIES]
         self.drawn = len(views)
@@ -195,16 +238,15 @@ class BodiesLayer:
             world = camera_to_world(view.joints, yaw)
             present = np.isfinite(world).all(axis=1)
             base = i * NUM_JOINTS
-            color = (
-                REJECTED if view.rejected is not None else OPERATOR if view.is_operator else PERSON
-            )
+            noise = self.noise.get(view.id)
+            color = REJECTED if noise is not None else OPERATOR if view.is_operator else PERSON
             body_colors = np.tile(color, (NUM_JOINTS, 1))
             for side, (shoulder, _, hand) in _SIDE_JOINTS.items():
                 sy = view.joints[int(shoulder), 1]
                 hy = view.joints[int(hand), 1]
                 if math.isfinite(sy) and math.isfinite(hy) and abs(hy - sy) <= tol:
                     body_colors[int(hand)] = IN_BAND
-                if view.rejected is None and math.isfinite(world[int(shoulder), 2]):
+                if noise is None and math.isfinite(world[int(shoulder), 2]):
                     b = i * 2 + (0 if side == "left" else 1)
                     band_pos[b] = world[int(shoulder)]
                     band_scale[b] = (BAND_RADIUS_M, BAND_RADIUS_M, 2 * tol)
@@ -229,6 +271,8 @@ class BodiesLayer:
             bone_colors[i * len(BONES) : (i + 1) * len(BONES)] = shade[:, None, :]
 
             ray = pointing_ray(view, config)
+            if ray is not None and view.is_operator:
+                self._last_ray = ray
             if ray is not None:
                 self.last_rays.append(ray)
                 rays[i] = (ray.start, ray.end)
@@ -240,7 +284,7 @@ class BodiesLayer:
 
             head = world[int(Joint.Head)]
             if np.isfinite(head).all():
-                text = _label(view)
+                text = _label(view, noise)
                 if self._label_text[i] != text:
                     self.labels[i].text = text
                     self._label_text[i] = text
@@ -264,6 +308,19 @@ class BodiesLayer:
         self._set(self.hits, "batched_positions", hit_pos)
         self._set(self.hits, "batched_scales", hit_scale)
         self._set(self.hits, "batched_colors", hit_colors)
+        self._show_last_ray(state)
+
+    def _show_last_ray(self, state: RecognizerState) -> None:
+        """The operator's last ray, faded, while no gesture is live: the command in force."""
+        live = state.gesture is not None
+        show = not live and self._last_ray is not None
+        if show and self._last_ray is not None:
+            self._set(
+                self.last_ray, "points", np.array([[self._last_ray.start, self._last_ray.end]])
+            )
+        if show != self._last_ray_shown:
+            self.last_ray.visible = show
+            self._last_ray_shown = show
 
     def _show_label(self, i: int, visible: bool) -> None:
         if self._label_visible[i] != visible:
@@ -289,9 +346,9 @@ def _dimmed(colors: np.ndarray) -> np.ndarray:
     return (colors.astype(np.float32) * 0.35 + 200 * 0.65).astype(np.uint8)
 
 
-def _label(view: BodyView) -> str:
-    if view.rejected is not None:
-        reason = view.rejected if len(view.rejected) <= 32 else view.rejected[:31] + "…"
+def _label(view: BodyView, noise: str | None = None) -> str:
+    if noise is not None:
+        reason = noise if len(noise) <= 32 else noise[:31] + "…"
         return f"{view.id}: noise ({reason})"
     role = "operator" if view.is_operator else view.id
     if view.phase == "holding":

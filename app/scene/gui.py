@@ -24,11 +24,16 @@ from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
-from app.device.synthetic import ACTION_KINDS
 from app.live.runtime import Runtime, Snapshot, nest
+from app.scene.camera import PRESETS
+from app.scene.describe import body_state, featured_body, in_view
+from app.scene.source_controls import build_source_folder
 from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")
+
+#: Refusals of one control this close together are one attempt (s).
+REFUSAL_WINDOW_S = 1.5
 
 
 def field_info(path: str) -> tuple[float | None, float | None, str, Any]:
@@ -65,7 +70,20 @@ class ConfigBindings:
         self.runtime = runtime
         self.handles: dict[str, Any] = {}
         self._lock = threading.Lock()
+        self._refused: dict[str, tuple[Any, float]] = {}
         runtime.on_config(self._config_changed)
+
+    def _new_refusal(self, path: str, value: Any) -> bool:
+        """Whether a refused value is a new attempt, not the same one arriving again.
+
+        A slider sends its value several times while it moves and once more as it springs
+        back: every refusal within ``REFUSAL_WINDOW_S`` of the previous one on the same control
+        belongs to the same attempt.
+        """
+        now = time.monotonic()
+        previous = self._refused.get(path)
+        self._refused[path] = (value, now)
+        return previous is None or now - previous[1] > REFUSAL_WINDOW_S
 
     def bind(self, path: str, handle: Any, cast: Callable[[Any], Any] = lambda v: v) -> Any:
         self.handles[path] = handle
@@ -80,12 +98,16 @@ class ConfigBindings:
             try:
                 self.runtime.patch_config(nest(path, value), origin="gui")
             except ValidationError as error:
+                handle.value = config_value(self.runtime.config, path)
+                if not self._new_refusal(path, value):
+                    return  # the same drag or click again: one input error, one notification
                 problem = validation_message(error)
                 self.runtime.input_errors.count("config", problem)
-                handle.value = config_value(self.runtime.config, path)
                 event.client.add_notification(
                     title=f"{path} refused", body=problem, auto_close_seconds=5.0, color="red"
                 )
+            else:
+                self._refused.pop(path, None)
 
         return handle
 
@@ -153,7 +175,22 @@ class PointbotGui:
 
         with gui.add_folder("Status"):
             self.status = gui.add_markdown("starting…")
-        with gui.add_folder("Detection"):
+        # What a demo operator uses first; the tuning below starts collapsed.
+        self.source_info, self.source_mode = build_source_folder(gui, runtime)
+        self._build_camera_folder(gui)
+        with gui.add_folder("Robot"):
+            _dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
+            _checkbox(gui, b, "robot.follow_updates", "Follow updates")
+            self.robot_status = gui.add_markdown("")
+            self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
+            self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
+            self.reset = gui.add_button("Reset", icon=viser.Icon.REFRESH)
+            self.pause.on_click(lambda _: self._set_paused(True))
+            self.resume.on_click(lambda _: self._set_paused(False))
+            self.reset.on_click(lambda _: runtime.reset_robot())
+        with gui.add_folder("Events"):
+            self.log = gui.add_markdown("no events yet")
+        with gui.add_folder("Detection", expand_by_default=False):
             _dropdown(gui, b, "preset", "Preset", ("robust", "paper", "custom"))
             self.tolerance = _slider(gui, b, "detection.tolerance_m", "Tolerance (m)", 0.01, 0.01)
             self.hold = _slider(gui, b, "detection.hold_s", "Hold time (s)", 0.05, 0.0, 5.0)
@@ -180,108 +217,39 @@ class PointbotGui:
             _slider(gui, b, "filter.min_cutoff_hz", "Min cutoff (Hz)", 0.1, 0.1, 10.0)
             _slider(gui, b, "filter.beta", "Beta", 0.1, 0.0, 20.0)
             _slider(gui, b, "filter.d_cutoff_hz", "Speed cutoff (Hz)", 0.1, 0.1, 10.0)
-        with gui.add_folder("Speed"):
+        with gui.add_folder("Speed", expand_by_default=False):
             _slider(gui, b, "speed.v_min", "V min (px/s)", 0.1, 0.0, 20.0)
             _slider(gui, b, "speed.v_max", "V max (px/s)", 0.1, 0.0, 20.0)
             _slider(gui, b, "speed.h_min_m", "H at V min (m)", 0.05, -1.5, 1.5)
             _slider(gui, b, "speed.h_max_m", "H at V max (m)", 0.05, -1.5, 1.5)
-        with gui.add_folder("Robot"):
-            _dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
-            _checkbox(gui, b, "robot.follow_updates", "Follow updates")
-            self.robot_status = gui.add_markdown("")
-            self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
-            self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
-            self.reset = gui.add_button("Reset", icon=viser.Icon.REFRESH)
-            self.pause.on_click(lambda _: self._set_paused(True))
-            self.resume.on_click(lambda _: self._set_paused(False))
-            self.reset.on_click(lambda _: runtime.reset_robot())
         with gui.add_folder("Sensor", expand_by_default=False):
             _slider(gui, b, "sensor.yaw_deg", "Yaw (°)", 5.0, -180.0, 180.0)
-        self._build_source_folder(gui)
         with gui.add_folder("Recording", expand_by_default=False):
             self.record = gui.add_button("Start recording", icon=viser.Icon.PLAYER_RECORD)
             self.record_status = gui.add_markdown("not recording")
             self.record.on_click(lambda _: self._toggle_recording())
-        with gui.add_folder("Events"):
-            self.log = gui.add_markdown("no events yet")
         self._log_id = -1
         self._last_status = 0.0
         self._status_text = ""
         self._robot_text = ""
 
-    # ---- source controls -----------------------------------------------------------------------
+    # ---- camera presets ------------------------------------------------------------------------
 
-    def _build_source_folder(self, gui: viser.GuiApi) -> None:
-        source = self.runtime.source
-        with gui.add_folder("Source"):
-            self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
-            if not callable(getattr(source, "control", None)):
-                return
-            auto = getattr(source, "sim", None) is not None
-            mode = gui.add_dropdown(
-                "Operator",
-                ("auto", "manual") if auto else ("manual",),
-                initial_value=getattr(source, "mode", "manual"),
-                hint="auto: the virtual operator guides the robot; manual: you point.",
-            )
-            heading = gui.add_slider(
-                "Heading (°)", min=0, max=355, step=5, initial_value=0,
-                hint="Map heading the synthetic person points at (0 = north, clockwise).",
-            )  # fmt: skip
-            arm = gui.add_dropdown("Arm", ("auto", "left", "right"), initial_value="auto")
-            speed_hand = gui.add_slider(
-                "Speed hand H (m)", min=-0.6, max=0.6, step=0.05, initial_value=0.0,
-                hint="The other hand's height minus the head's (equation 2).",
-            )  # fmt: skip
-            point = gui.add_button("Point", icon=viser.Icon.HAND_FINGER)
-            hold = gui.add_checkbox(
-                "Keep pointing", False,
-                hint="Hold the arm up; move the heading and speed-hand sliders to steer live.",
-            )  # fmt: skip
-            action = gui.add_dropdown(
-                "Not pointing", ACTION_KINDS, initial_value=ACTION_KINDS[0],
-                hint="Everyday actions that bring a hand to shoulder height: the robust preset "
-                "must not take them for pointing.",
-            )  # fmt: skip
-            do_action = gui.add_button("Do action", icon=viser.Icon.PLAYER_PLAY)
-            passer = gui.add_button("Add passer-by", icon=viser.Icon.WALK)
-            ghost = gui.add_button(
-                "Add noise skeleton", icon=viser.Icon.GHOST,
-                hint="A sensor ghost for 3 s: the plausibility checks must reject it.",
-            )  # fmt: skip
-            noise = gui.add_slider(
-                "Sensor noise", min=0.0, max=3.0, step=0.1,
-                initial_value=float(getattr(source, "noise_level", 1.0)),
-                hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
-            )  # fmt: skip
-            mode.on_update(lambda _: source.control("mode", mode.value))
-            heading.on_update(lambda _: source.control("heading", heading.value))
-            arm.on_update(lambda _: source.control("arm", arm.value))
-            speed_hand.on_update(lambda _: source.control("speed_hand", speed_hand.value))
-            noise.on_update(lambda _: source.control("noise", noise.value))
+    def _build_camera_folder(self, gui: viser.GuiApi) -> None:
+        with gui.add_folder("Camera"):
+            views = gui.add_button_group("View", tuple(PRESETS))
+            views.on_click(lambda event: self._look(event.client, str(views.value)))
 
-            def do_point(_: Any) -> None:
-                source.control("point")
-                mode.value = "manual"
-
-            point.on_click(do_point)
-
-            def do_hold(_: Any) -> None:
-                source.control("hold", hold.value)
-                if hold.value:
-                    mode.value = "manual"
-
-            hold.on_update(do_hold)
-
-            def do_everyday(_: Any) -> None:
-                source.control("action", action.value)
-                hold.value = False
-                mode.value = "manual"
-
-            do_action.on_click(do_everyday)
-            passer.on_click(lambda _: source.control("passer_by"))
-            ghost.on_click(lambda _: source.control("ghost"))
-            self.source_mode = mode
+    @staticmethod
+    def _look(client: viser.ClientHandle | None, preset: str) -> None:
+        """Moves the camera of the browser that asked (other browsers keep theirs)."""
+        pose = PRESETS.get(preset)
+        if client is None or pose is None:
+            return
+        with client.atomic():
+            client.camera.fov = math.radians(pose.fov_deg)
+            client.camera.position = pose.position
+            client.camera.look_at = pose.look_at
 
     # ---- actions ---------------------------------------------------------------------------
 
@@ -301,7 +269,9 @@ class PointbotGui:
 
     # ---- per-frame refresh ---------------------------------------------------------------------
 
-    def update(self, snapshot: Snapshot, scene_stats: dict[str, Any]) -> None:
+    def update(
+        self, snapshot: Snapshot, scene_stats: dict[str, Any], noise_ids: set[str] | None = None
+    ) -> None:
         """Refreshes the text panels, at most 5 times a second (markdown is not free)."""
         now = time.monotonic()
         if now - self._last_status < 0.2:
@@ -309,25 +279,14 @@ class PointbotGui:
         self._last_status = now
         rt = self.runtime
         rec = snapshot.recognizer
-        gesture = rec.gesture
         operator = rec.operator_id or "none"
-        if gesture is not None:
-            state = (
-                f"pointing {gesture['arm']} · **{gesture['compass']}** "
-                f"{gesture['heading_deg']:.0f}° · speed {gesture['speed']:.2f} px/s"
-            )
-        else:
-            op = next((b for b in rec.bodies if b.is_operator), None)
-            holding = next((b for b in rec.bodies if b.phase == "holding"), None)
-            if holding is not None:
-                state = f"{holding.id} holding {holding.hold_progress:.0%}"
-            else:
-                state = op.phase if op is not None else "idle"
-        people = len([b for b in rec.bodies if not b.stale])
-        noise = len([b for b in rec.bodies if b.rejected is not None and not b.stale])
+        state = body_state(featured_body(rec))
+        if rec.gesture is not None:
+            state += f" · speed {rec.gesture['speed']:.2f} px/s"
+        counts = in_view(rec, noise_ids)
         text = (
-            f"**Operator** {operator} · **bodies** {people} ({noise} rejected)  \n"
             f"**State** {state}  \n"
+            f"**In view** {counts} (operator id: {operator})  \n"
             f"**Frame rate** {rt.stats.frame_rate_hz:.1f} Hz · **recognizer** "
             f"{rt.stats.recognizer_ms:.2f} ms · **scene** "
             f"{scene_stats.get('render_ms', 0):.1f} ms  \n"
@@ -374,7 +333,15 @@ class PointbotGui:
         source_status = rt.source.status()
         detail = getattr(source_status, "detail", {}) or {}
         info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
-        if detail:
+        if self.source_mode is not None and detail.get("mode") not in (
+            None,
+            self.source_mode.value,
+        ):
+            self.source_mode.value = detail["mode"]  # the dropdown shows what the source does
+        if "mode" in detail:  # the demo: what it does, and who is in view (as drawn)
+            info += f" · operator {detail['mode']} · sensor noise {detail.get('noise', 0):.1f}"
+            info += f"  \nin view: passers-by {counts.people} · noise skeletons {counts.rejected}"
+        elif detail:
             shown = ", ".join(
                 f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
                 for k, v in list(detail.items())[:4]

@@ -1,7 +1,7 @@
 """The robot's hallway (the paper's Table 3 map): walls, goal, the robot, its trail and command.
 
-Map pixels become world metres through :func:`~app.scene.coords.map_to_world`, so the hallway
-lies flat on the floor beside the person, north up like the map. The walls and the goal are
+Map pixels become metres through :func:`~app.scene.coords.map_to_panel`, on a board hung on the
+wall behind the sensor, north up like the map, apart from the room. The walls and the goal are
 drawn once; per frame only the robot's pose, its command arrow, the trail and the wall hits
 change, each a fixed-capacity node.
 """
@@ -13,7 +13,15 @@ from typing import Any
 import numpy as np
 import viser
 
-from app.scene.coords import HALLWAY_SCALE, heading_to_world, map_to_world, yaw_wxyz
+from app.scene.coords import (
+    HALLWAY_POSITION,
+    HALLWAY_SCALE,
+    PANEL_WXYZ,
+    heading_to_world,
+    map_to_panel,
+    yaw_wxyz,
+)
+from app.scene.labels import BOARD_COLOR, LABEL_SCALE, TITLE_SCALE
 from app.scene.meshes import box, circle_segments, cylinder, sphere
 
 TRAIL_CAPACITY = 1500
@@ -29,8 +37,24 @@ class HallwayLayer:
     def __init__(self, server: viser.ViserServer, map_json: dict[str, Any]) -> None:
         scene = server.scene
         walls = np.asarray(map_json["walls"], dtype=np.float64)
+        # The panel on the wall behind the sensor: every node below is in its frame.
+        self.panel = scene.add_frame(
+            "/hallway", show_axes=False, position=tuple(HALLWAY_POSITION), wxyz=PANEL_WXYZ
+        )
+        corners = walls.reshape(-1, 2)
+        low, high = map_to_panel(corners.min(axis=0)), map_to_panel(corners.max(axis=0))
+        self.extent = (low - [0.15, 0.15, 0.0], high + [0.15, 0.4, 0.0])
+        """The board's corners in the panel frame (with a margin and room for the title)."""
+        scene.add_box(
+            "/hallway/board",
+            dimensions=(*(self.extent[1] - self.extent[0])[:2], 0.01),
+            color=BOARD_COLOR,
+            position=(*((self.extent[0] + self.extent[1]) / 2)[:2], -0.01),
+            cast_shadow=False,
+            receive_shadow=False,
+        )
         # Walls as thin boxes (one batched mesh, one instance per wall segment).
-        starts, ends = map_to_world(walls[:, 0]), map_to_world(walls[:, 1])
+        starts, ends = map_to_panel(walls[:, 0]), map_to_panel(walls[:, 1])
         delta = ends - starts
         lengths = np.linalg.norm(delta[:, :2], axis=1)
         headings = np.degrees(np.arctan2(delta[:, 0], delta[:, 1]))
@@ -50,13 +74,13 @@ class HallwayLayer:
             cast_shadow=False,
             receive_shadow=False,
         )
-        self.wall_segments = map_to_world(walls, z=0.0)
+        self.wall_segments = map_to_panel(walls, z=0.0)
         path = np.asarray(map_json["path"], dtype=np.float64)
-        centre = map_to_world(np.stack([path[:-1], path[1:]], axis=1), z=0.003)
+        centre = map_to_panel(np.stack([path[:-1], path[1:]], axis=1), z=0.003)
         self.centre = scene.add_line_segments(
             "/hallway/centre_line", centre, (200, 200, 200), thickness=0.008
         )
-        goal = map_to_world(np.asarray(map_json["goal"]), z=0.004)
+        goal = map_to_panel(np.asarray(map_json["goal"]), z=0.004)
         cyl_v, cyl_f = cylinder()
         r_goal = float(map_json["goal_radius"]) * HALLWAY_SCALE
         self.goal = scene.add_mesh_simple(
@@ -68,18 +92,25 @@ class HallwayLayer:
             cast_shadow=False,
             receive_shadow=False,
         )
-        start = map_to_world(np.asarray(map_json["start"]), z=0.004)
+        start = map_to_panel(np.asarray(map_json["start"]), z=0.004)
         self.start_ring = scene.add_line_segments(
             "/hallway/start", circle_segments(start, r_goal * 0.8, 32), (60, 60, 60), thickness=0.01
         )
-        scene.add_label("/hallway/goal_label", "goal", position=tuple(goal + [0, 0, 0.15]))
-        scene.add_label("/hallway/start_label", "start", position=tuple(start + [0, 0, 0.15]))
-        top = map_to_world(np.array([path[:, 0].mean(), path[:, 1].min() - 5.0]), z=0.05)
+        for name, at in (("goal", goal), ("start", start)):
+            scene.add_label(
+                f"/hallway/{name}_label",
+                name,
+                position=tuple(at + [r_goal + 0.04, 0.0, 0.05]),
+                anchor="center-left",
+                font_screen_scale=LABEL_SCALE,
+            )
+        top = np.array([(low[0] + high[0]) / 2, high[1] + 0.22, 0.05])
         self.title = scene.add_label(
             "/hallway/title",
-            f"hallway: {map_json['name']}",
+            f"hallway ({map_json['name']})",
             position=tuple(top),
             anchor="center-center",
+            font_screen_scale=TITLE_SCALE,
         )
         self.robot = scene.add_mesh_simple(
             "/hallway/robot",
@@ -123,7 +154,7 @@ class HallwayLayer:
 
     def update(self, robot: dict[str, Any]) -> None:
         pose = robot["robot"]
-        center = map_to_world(np.array([pose["x"], pose["y"]]), z=0.06)
+        center = map_to_panel(np.array([pose["x"], pose["y"]]), z=0.06)
         self.robot.position = tuple(center)
         self.robot.wxyz = yaw_wxyz(pose["heading_deg"])
         if pose["radius"] != self._radius:
@@ -154,7 +185,7 @@ class HallwayLayer:
                 points = points[index]
             segments = np.zeros((TRAIL_CAPACITY, 2, 3))
             if len(points) >= 2:
-                world = map_to_world(points, z=0.02)
+                world = map_to_panel(points, z=0.02)
                 n = len(world) - 1
                 segments[:n] = np.stack([world[:-1], world[1:]], axis=1)
                 segments[n:] = world[-1]
@@ -167,7 +198,7 @@ class HallwayLayer:
             positions = np.zeros((HIT_CAPACITY, 3))
             scales = np.zeros(HIT_CAPACITY)
             for i, hit in enumerate(hits[-HIT_CAPACITY:]):
-                positions[i] = map_to_world(np.asarray(hit["point"]), z=0.05)
+                positions[i] = map_to_panel(np.asarray(hit["point"]), z=0.05)
                 scales[i] = 0.05
             self.hits.batched_positions = positions
             self.hits.batched_scales = scales

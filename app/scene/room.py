@@ -9,12 +9,17 @@ import viser
 import viser.transforms as tf
 
 from app.scene.coords import SENSOR_HEIGHT_M, camera_to_world, sensor_rotation
+from app.scene.labels import LABEL_SCALE, TITLE_SCALE
 
 #: Kinect v2 depth camera: 70.6° × 60° field of view, 512 × 424 pixels, 0.5-4.5 m range.
 FOV_H_DEG = 70.6
 FOV_V_DEG = 60.0
 ASPECT = 512 / 424
 RANGE_M = 4.5
+
+
+#: A directional light's orientation pointing north and a little down (at the wall).
+_FACING_NORTH = tuple(tf.SO3.from_x_radians(math.radians(-60.0)).wxyz)
 
 
 class RoomLayer:
@@ -53,17 +58,23 @@ class RoomLayer:
         self.sensor_label = scene.add_label(
             "/room/sensor_label",
             "Kinect (facing south)",
-            position=(0.0, 0.3, SENSOR_HEIGHT_M + 0.25),
-            font_screen_scale=0.8,
+            position=(0.0, 0.15, SENSOR_HEIGHT_M + 0.3),
+            font_screen_scale=LABEL_SCALE,
+            anchor="bottom-center",
         )
-        for text, pos in (("N", (0.0, 1.0)), ("S", (0.0, -4.6))):
+        for text, pos in (("S", (0.0, -4.4)),):
             scene.add_label(
                 f"/room/compass_{text}",
                 text,
                 position=(pos[0], pos[1], 0.02),
-                font_screen_scale=1.2,
+                font_screen_scale=TITLE_SCALE,
                 anchor="center-center",
             )
+        # The boards on the wall face the camera's side: light them from the room, so they
+        # read as off-white surfaces rather than grey shadows.
+        scene.add_light_directional(
+            "/room/board_light", intensity=1.2, position=(0.0, -8.0, 6.0), wxyz=_FACING_NORTH
+        )
         self.yaw = math.nan
         self.set_yaw(0.0)
 

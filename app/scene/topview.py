@@ -1,4 +1,4 @@
-"""The top-view 2D map of the paper's Figure 3, drawn live on the floor beside the person.
+"""The top-view 2D map of the paper's Figure 3, drawn live on a board on the wall behind the sensor.
 
 Heights are dropped: the operator's shoulders and hands appear in the X–Z plane (as the map's
 east and north), centred on the shoulders' midpoint and enlarged, with the pointing vector P
@@ -15,7 +15,15 @@ import viser
 from app.config import PointbotConfig
 from app.pipeline.recognizer import RecognizerState
 from app.pipeline.skeleton import Joint
-from app.scene.coords import TOPVIEW_CENTER, TOPVIEW_RADIUS_M, camera_to_world
+from app.scene.coords import (
+    PANEL_WXYZ,
+    TOPVIEW_CENTER,
+    TOPVIEW_POSITION,
+    TOPVIEW_RADIUS_M,
+    camera_to_world,
+)
+from app.scene.describe import body_state, featured_body
+from app.scene.labels import BOARD_COLOR, LABEL_SCALE, SMALL_SCALE, TITLE_SCALE
 from app.scene.meshes import circle_segments, sphere
 
 #: How much the diagram enlarges the body (1 m of the person = this many metres of diagram).
@@ -30,6 +38,28 @@ class TopViewLayer:
     def __init__(self, server: viser.ViserServer) -> None:
         scene = server.scene
         c, r = TOPVIEW_CENTER, TOPVIEW_RADIUS_M
+        # The panel on the wall behind the sensor: every node below is in its frame.
+        self.panel = scene.add_frame(
+            "/topview", show_axes=False, position=tuple(TOPVIEW_POSITION), wxyz=PANEL_WXYZ
+        )
+        half = r + 0.45
+        self.extent = (c + [-half, -half - 0.35, 0.0], c + [half, half + 0.3, 0.0])
+        """The board's corners in the panel frame: the rose, its letters, title and readout."""
+        scene.add_box(
+            "/topview/board",
+            dimensions=(2 * half, 2 * half + 0.65, 0.01),
+            color=BOARD_COLOR,
+            position=(c[0], c[1] - 0.025, -0.01),
+            cast_shadow=False,
+            receive_shadow=False,
+        )
+        scene.add_label(
+            "/topview/title",
+            TITLE,
+            position=tuple(c + [0.0, half + 0.12, 0.05]),
+            anchor="center-center",
+            font_screen_scale=TITLE_SCALE,
+        )
         ticks = []
         for k in range(8):
             a = math.radians(k * 45)
@@ -40,12 +70,12 @@ class TopViewLayer:
         self.rose = scene.add_line_segments("/topview/rose", rose, (120, 120, 120), thickness=0.012)
         for k, name in enumerate(("N", "NE", "E", "SE", "S", "SW", "W", "NW")):
             a = math.radians(k * 45)
-            pos = c + np.array([math.sin(a), math.cos(a), 0.0]) * (r + 0.18)
+            pos = c + np.array([math.sin(a), math.cos(a), 0.0]) * (r + 0.2)
             scene.add_label(
                 f"/topview/compass_{name}",
                 name,
                 position=tuple(pos),
-                font_screen_scale=0.9 if len(name) == 1 else 0.7,
+                font_screen_scale=LABEL_SCALE if len(name) == 1 else SMALL_SCALE,
                 anchor="center-center",
             )
         vertices, faces = sphere(6, 10)
@@ -68,27 +98,23 @@ class TopViewLayer:
             np.zeros((4, 2, 3), np.uint8),
             thickness=0.02,
         )
-        # One label of two lines: separate labels overlap when the floor is seen at a grazing
-        # angle.
         self.readout = scene.add_label(
             "/topview/readout",
-            TITLE,
-            position=tuple(c + np.array([0.0, -r - 0.42, 0.0])),
-            font_screen_scale=0.8,
+            "",
+            position=tuple(c + np.array([0.0, -r - 0.45, 0.05])),
+            font_screen_scale=SMALL_SCALE,
             anchor="center-center",
         )
-        self._text = TITLE
+        self._text = ""
         self.direction: tuple[float, float] | None = None
 
     def update(self, state: RecognizerState, config: PointbotConfig) -> None:
         c, r = TOPVIEW_CENTER, TOPVIEW_RADIUS_M
-        body = next((b for b in state.bodies if b.is_operator), None)
-        if body is None:
-            body = next((b for b in state.bodies if b.rejected is None and not b.stale), None)
+        body = featured_body(state)
         if body is None:
             self.points.batched_scales = np.zeros(4)
             self.lines.points = np.zeros((4, 2, 3))
-            self._set_text("no one in view")
+            self._set_text(body_state(None))
             self.direction = None
             return
         world = camera_to_world(body.joints[[int(j) for j in _POINTS]], config.sensor.yaw_deg)
@@ -116,12 +142,12 @@ class TopViewLayer:
             line_colors[1 + side] = POINTING
             self.direction = (float(px), float(pz))
             self._set_text(
-                f"P = ({px:+.2f}, {pz:+.2f})  heading {gesture['heading_deg']:.0f}° "
-                f"{gesture['compass']}  speed {gesture['speed']:.2f} px/s"
+                f"{body_state(body)}\n"
+                f"P = ({px:+.2f}, {pz:+.2f}) · speed {gesture['speed']:.2f} px/s"
             )
         else:
             self.direction = None
-            self._set_text(f"{body.id}: {body.phase}")
+            self._set_text(body_state(body))
         self.points.batched_positions = flat
         self.points.batched_scales = np.full(4, 0.05)
         self.points.batched_colors = colors
@@ -129,7 +155,6 @@ class TopViewLayer:
         self.lines.colors = line_colors
 
     def _set_text(self, text: str) -> None:
-        text = f"{TITLE}\n{text}"
         if text != self._text:
             self.readout.text = text
             self._text = text

@@ -9,6 +9,7 @@ cannot fall behind the pipeline or slow it down.
 from __future__ import annotations
 
 import logging
+import math
 import threading
 import time
 from typing import Any
@@ -17,6 +18,7 @@ import viser
 
 from app.live.runtime import Runtime, Snapshot
 from app.scene.bodies import BodiesLayer
+from app.scene.camera import OVERVIEW
 from app.scene.gui import PointbotGui
 from app.scene.hallway import HallwayLayer
 from app.scene.room import RoomLayer
@@ -33,10 +35,11 @@ class SceneView:
         self.runtime = runtime
         server.gui.configure_theme(control_width="medium", dark_mode=False)
         server.scene.set_up_direction("+z")
-        # From behind the person (south), a little to the east: the person, the top view
-        # (west) and the hallway (east) all in view, left of the GUI panel.
-        server.initial_camera.position = (1.6, -7.6, 4.8)
-        server.initial_camera.look_at = (1.35, -2.9, 0.2)
+        # From behind the person (south): the room on the floor, the diagrams on the wall
+        # behind it, all left of the GUI panel (app.scene.camera).
+        server.initial_camera.position = OVERVIEW.position
+        server.initial_camera.look_at = OVERVIEW.look_at
+        server.initial_camera.fov = math.radians(OVERVIEW.fov_deg)
         self.room = RoomLayer(server)
         self.bodies = BodiesLayer(server)
         self.topview = TopViewLayer(server)
@@ -84,7 +87,7 @@ class SceneView:
             self.topview.update(snapshot.recognizer, config)
             if self.hallway is not None and snapshot.robot is not None:
                 self.hallway.update(snapshot.robot)
-        self.gui.update(snapshot, self.stats())
+        self.gui.update(snapshot, self.stats(), set(self.bodies.noise))
         elapsed = (time.perf_counter() - started) * 1000.0
         self.render_ms = elapsed if self.rendered == 0 else 0.9 * self.render_ms + 0.1 * elapsed
         self.render_ms_max = max(self.render_ms_max, elapsed)

@@ -18,7 +18,7 @@ from app.live.robot_link import SimulationLink
 from app.live.runtime import Runtime
 from app.pipeline.skeleton import BONES, NUM_JOINTS, Body, Frame, Joint
 from app.scene.bodies import MAX_BODIES, OPERATOR, PERSON, REJECTED, pointing_ray
-from app.scene.coords import camera_to_world, map_to_world
+from app.scene.coords import camera_to_world, map_to_panel
 from app.scene.view import SceneView
 from tests.server_support import gesture
 
@@ -68,7 +68,7 @@ def test_the_scene_has_every_part_once(viser_server, tmp_path):
         assert name in names, name
     # The hallway's walls are the map's, in world metres.
     walls = np.asarray(view.runtime.robot.map_json["walls"])
-    expected = map_to_world(walls, z=0.0)
+    expected = map_to_panel(walls, z=0.0)
     np.testing.assert_allclose(view.hallway.wall_segments, expected, atol=1e-9)
     centres = view.hallway.walls.batched_positions[:, :2]
     np.testing.assert_allclose(centres, (expected[:, 0, :2] + expected[:, 1, :2]) / 2, atol=1e-5)
@@ -138,13 +138,13 @@ def test_the_robot_and_its_trail_follow_the_simulation(viser_server, tmp_path):
     view.draw(runtime.snapshot)
     pose = sim.pose
     np.testing.assert_allclose(
-        view.hallway.robot.position, map_to_world(np.array([pose.x, pose.y]), z=0.06), atol=1e-6
+        view.hallway.robot.position, map_to_panel(np.array([pose.x, pose.y]), z=0.06), atol=1e-6
     )
     assert pose.x > sim.map.start[0] + 4.0  # it drove east
     trail = view.hallway.trail.points
     drawn = trail[np.linalg.norm(trail[:, 1] - trail[:, 0], axis=1) > 0]
     assert len(drawn) == len(sim.trail) - 1
-    np.testing.assert_allclose(drawn[0, 0, :2], map_to_world(np.asarray(sim.trail[0]))[:2])
+    np.testing.assert_allclose(drawn[0, 0, :2], map_to_panel(np.asarray(sim.trail[0]))[:2])
     # The command arrow points east.
     arrow = view.hallway.arrows.points[1]
     assert arrow[1, 0] > arrow[0, 0] and arrow[1, 1] == pytest.approx(arrow[0, 1])
@@ -285,6 +285,6 @@ def test_wall_hits_are_marked_where_the_robot_touched(viser_server, tmp_path):
     assert len(hits) == 1 and sim.wall_hits == 1
     marker = view.hallway.hits.batched_positions[0]
     np.testing.assert_allclose(
-        marker[:2], map_to_world(np.asarray(hits[0]["point"]))[:2], atol=1e-5
+        marker[:2], map_to_panel(np.asarray(hits[0]["point"]))[:2], atol=1e-5
     )
     assert view.hallway.hits.batched_scales[0] > 0 and view.hallway.hits.batched_scales[1] == 0
