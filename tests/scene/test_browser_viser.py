@@ -87,7 +87,12 @@ def test_viser_page_controls_move_the_config_both_ways(browser, server):
     try:
         page.goto(server.viser_url)
         page.locator("canvas").first.wait_for()
-        page.locator("label", has_text="Hold time (s)").wait_for()
+        # The tuning folders start collapsed (demo controls first): open Detection.
+        page.get_by_text("Detection", exact=True).click()
+        hold_label = page.locator("label", has_text="Hold time (s)")
+        hold_label.wait_for()
+        hold_label.scroll_into_view_if_needed()  # the panel scrolls: Detection is below the fold
+        page.wait_for_timeout(600)  # the folder's opening animation
         assert page.evaluate(_MISSING, [list(LABELS), list(BUTTONS)]) == []
         assert _slider_value(page, "Hold time (s)") == "1"
 
