@@ -41,7 +41,7 @@ def connection_fix(url: str) -> str:
 
 def require_recording(path: Path, option: str = "") -> None:
     """Fails unless ``path`` is an existing file, before anything is started or connected."""
-    where = f"{option} {path}" if option else str(path)
+    where = f"{option}{path}" if option.endswith(":") else f"{option} {path}".strip()
     if path.is_dir():
         fail(f"{where}: is a directory", "pass the recordings in it, e.g. DIR/*.jsonl")
     if not path.exists():

@@ -28,8 +28,7 @@ def body_state(body: BodyView | None) -> str:
     role = "operator" if body.is_operator else body.id
     gesture = body.gesture
     if gesture is not None:
-        heading = f"{gesture['compass']} {gesture['heading_deg']:.0f}°"
-        return f"{role}: pointing {gesture['arm']} {heading}"
+        return f"{role}: pointing {gesture.arm} {gesture.compass} {gesture.heading_deg:.0f}°"
     if body.phase == "holding":
         return f"{role}: holding {body.hold_progress:.0%}"
     return f"{role}: {body.phase}"

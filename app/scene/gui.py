@@ -24,7 +24,9 @@ from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, ValidationError
 
 from app.config import PointbotConfig
+from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot, nest
+from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 from app.scene.camera import PRESETS
 from app.scene.describe import body_state, featured_body, in_view
 from app.scene.source_controls import build_source_folder
@@ -282,7 +284,7 @@ class PointbotGui:
         operator = rec.operator_id or "none"
         state = body_state(featured_body(rec))
         if rec.gesture is not None:
-            state += f" · speed {rec.gesture['speed']:.2f} px/s"
+            state += f" · speed {rec.gesture.speed:.2f} px/s"
         counts = in_view(rec, noise_ids)
         text = (
             f"**State** {state}  \n"
@@ -299,19 +301,19 @@ class PointbotGui:
 
         robot = snapshot.robot
         if robot is not None:
-            m = robot["metrics"]
-            pose = robot["robot"]
-            cmd = robot.get("command")
-            command = f"{cmd['heading_deg']:.0f}° at {cmd['speed']:.2f} px/s" if cmd else "none"
-            mode = robot.get("controller_state", {}).get("mode", "")
-            done = "**goal reached** · " if robot.get("goal_reached") else ""
-            paused = "**paused** · " if robot.get("paused") else ""
+            m = robot.metrics
+            pose = robot.robot
+            cmd = robot.command
+            command = f"{cmd.heading_deg:.0f}° at {cmd.speed:.2f} px/s" if cmd else "none"
+            mode = robot.controller_state.mode
+            done = "**goal reached** · " if robot.goal_reached else ""
+            paused = "**paused** · " if robot.paused else ""
             rtext = (
-                f"{done}{paused}{robot['controller']} ({mode})  \n"
-                f"pose ({pose['x']:.1f}, {pose['y']:.1f}) px, {pose['heading_deg']:.0f}°, "
-                f"{pose['speed']:.2f} px/s  \ncommand {command}  \n"
-                f"time {m['elapsed_s']:.1f} s · gestures {m['gestures']} · wall hits "
-                f"{m['wall_hits']} · path {m['path_length']:.0f} px · avg {m['avg_speed']:.2f} px/s"
+                f"{done}{paused}{robot.controller} ({mode})  \n"
+                f"pose ({pose.x:.1f}, {pose.y:.1f}) px, {pose.heading_deg:.0f}°, "
+                f"{pose.speed:.2f} px/s  \ncommand {command}  \n"
+                f"time {m.elapsed_s:.1f} s · gestures {m.gestures} · wall hits "
+                f"{m.wall_hits} · path {m.path_length:.0f} px · avg {m.avg_speed:.2f} px/s"
             )
             if rtext != self._robot_text:
                 self.robot_status.content = rtext
@@ -331,13 +333,11 @@ class PointbotGui:
         if rec_text != self.record_status.content:
             self.record_status.content = rec_text
         source_status = rt.source.status()
-        detail = getattr(source_status, "detail", {}) or {}
-        info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
-        if self.source_mode is not None and detail.get("mode") not in (
-            None,
-            self.source_mode.value,
-        ):
-            self.source_mode.value = detail["mode"]  # the dropdown shows what the source does
+        detail = source_status.detail
+        info = f"**{rt.source_name}** · {source_status.frame_rate_hz:.0f} Hz"
+        mode = detail.get("mode")
+        if self.source_mode is not None and mode not in (None, self.source_mode.value):
+            self.source_mode.value = mode  # the dropdown shows what the source does
         if "mode" in detail:  # the demo: what it does, and who is in view (as drawn)
             info += f" · operator {detail['mode']} · sensor noise {detail.get('noise', 0):.1f}"
             info += f"  \nin view: passers-by {counts.people} · noise skeletons {counts.rejected}"
@@ -351,17 +351,17 @@ class PointbotGui:
             self.source_info.content = info
 
 
-def _event_line(event: dict[str, Any]) -> str:
-    kind = event.get("type", "?")
-    t = event.get("t")
+def _event_line(record: EventRecord) -> str:
+    event = record.event
+    t = event.t
     when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
     extra = ""
-    if kind.startswith("pointing_") and "heading_deg" in event:
-        extra = f" {event.get('body_id')} {event['compass']} {event['heading_deg']:.0f}°"
-        if kind == "pointing_ended":
-            extra += f" ({event.get('reason')})"
-    elif kind == "operator_changed":
-        extra = f" → {event.get('body_id')}"
-    elif kind == "config_changed":
-        extra = f" ({event.get('origin')})"
-    return f"`#{event['id']} {when}` {kind}{extra}"
+    if isinstance(event, PointingEvent):
+        extra = f" {event.body_id} {event.compass} {event.heading_deg:.0f}°"
+        if isinstance(event, PointingEnded):
+            extra += f" ({event.reason})"
+    elif isinstance(event, OperatorChanged):
+        extra = f" → {event.body_id}"
+    elif isinstance(event, ConfigChanged):
+        extra = f" ({event.origin})"
+    return f"`#{record.id} {when}` {event.type}{extra}"

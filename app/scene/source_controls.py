@@ -2,7 +2,8 @@
 
 Auto (the virtual operator guides the robot) or manual: point once or keep pointing while the
 heading, arm and speed-hand sliders steer live, perform an everyday action that is not pointing,
-add passers-by and noise skeletons, and turn the sensor noise up or down.
+add passers-by and noise skeletons, and turn the sensor noise up or down. Shown for a source that
+is an :class:`~app.device.interactive.InteractiveSource`; any other gets its name and status only.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from typing import Any
 
 import viser
 
+from app.device.interactive import ArmChoice, InteractiveSource
 from app.device.synthetic import ACTION_KINDS
 from app.live.runtime import Runtime
 
@@ -20,13 +22,12 @@ def build_source_folder(gui: viser.GuiApi, runtime: Runtime) -> tuple[Any, Any]:
     source = runtime.source
     with gui.add_folder("Source"):
         info = gui.add_markdown(f"**{runtime.source_name}**")
-        if not callable(getattr(source, "control", None)):
+        if not isinstance(source, InteractiveSource):
             return info, None
-        auto = getattr(source, "sim", None) is not None
         mode = gui.add_dropdown(
             "Operator",
-            ("auto", "manual") if auto else ("manual",),
-            initial_value=getattr(source, "mode", "manual"),
+            ("auto", "manual") if source.guided else ("manual",),
+            initial_value=source.mode,
             hint="auto: the virtual operator guides the robot; manual: you point.",
         )
         heading = gui.add_slider(
@@ -56,36 +57,45 @@ def build_source_folder(gui: viser.GuiApi, runtime: Runtime) -> tuple[Any, Any]:
         )  # fmt: skip
         noise = gui.add_slider(
             "Sensor noise", min=0.0, max=3.0, step=0.1,
-            initial_value=float(getattr(source, "noise_level", 1.0)),
+            initial_value=float(source.noise_level),
             hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
         )  # fmt: skip
-        # Only a browser's change is a control; the panel's own write-back (``client`` None, when
-        # the source changed mode by itself or through the API) must not restart the operator.
-        mode.on_update(lambda e: e.client is not None and source.control("mode", mode.value))
-        heading.on_update(lambda _: source.control("heading", heading.value))
-        arm.on_update(lambda _: source.control("arm", arm.value))
-        speed_hand.on_update(lambda _: source.control("speed_hand", speed_hand.value))
-        noise.on_update(lambda _: source.control("noise", noise.value))
+
+        def change_mode(event: viser.GuiEvent) -> None:
+            # Only a browser's change is a control; the panel's own write-back (no client: the
+            # source changed mode by itself or through the API) must not restart the operator.
+            if event.client is not None:
+                source.set_mode("auto" if mode.value == "auto" else "manual")
+
+        mode.on_update(change_mode)
+        heading.on_update(lambda _: source.set_heading(heading.value))
+        arm.on_update(lambda _: source.set_arm(_arm_choice(arm.value)))
+        speed_hand.on_update(lambda _: source.set_speed_hand(speed_hand.value))
+        noise.on_update(lambda _: source.set_noise(noise.value))
 
         def do_point(_: Any) -> None:
-            source.control("point")
+            source.point()
             mode.value = "manual"
 
         point.on_click(do_point)
 
         def do_hold(_: Any) -> None:
-            source.control("hold", hold.value)
+            source.hold(hold.value)
             if hold.value:
                 mode.value = "manual"
 
         hold.on_update(do_hold)
 
         def do_everyday(_: Any) -> None:
-            source.control("action", action.value)
+            source.perform_action(action.value)
             hold.value = False
             mode.value = "manual"
 
         do_action.on_click(do_everyday)
-        passer.on_click(lambda _: source.control("passer_by"))
-        ghost.on_click(lambda _: source.control("ghost"))
+        passer.on_click(lambda _: source.add_passer_by())
+        ghost.on_click(lambda _: source.add_ghost())
         return info, mode
+
+
+def _arm_choice(value: str) -> ArmChoice:
+    return "left" if value == "left" else "right" if value == "right" else "auto"

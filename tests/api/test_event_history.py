@@ -10,6 +10,7 @@ import pytest
 
 from app.config import PointbotConfig
 from app.live.bus import EVENT_HISTORY
+from app.pipeline.events import Waiting
 from app.server import PortsTaken, bind_api_socket, start_server
 from tests.server_support import WAIT_S
 
@@ -21,7 +22,7 @@ def server():
     )
     # More events than the history keeps: the oldest fall out, ids keep increasing.
     for k in range(EVENT_HISTORY + 500):
-        running.runtime.bus.publish({"type": "waiting", "t": k / 30, "body_id": None})
+        running.runtime.bus.publish(Waiting(t=k / 30))
     yield running
     running.stop()
 

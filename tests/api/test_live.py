@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 import httpx
+import jsonschema
 import pytest
 
 from app.config import PointbotConfig
@@ -35,8 +36,8 @@ def test_a_gesture_of_the_synthetic_person_yields_pointing_started_on_the_socket
     source = server.runtime.source
     source.set_mode("manual")  # the virtual operator stops guiding the robot
     with EventSocket(f"{server.ws_url}/ws/events") as events:
-        source.control("heading", 270.0)
-        source.control("arm", "left")
+        source.set_heading(270.0)
+        source.set_arm("left")
         source.point()
         started = events.wait_for(
             lambda e: e["type"] == "pointing_started" and e.get("compass") == "W"
@@ -53,15 +54,15 @@ def test_held_pointing_follows_the_heading_slider_and_steers_the_robot(server, c
     client.patch("/api/config", json={"robot": {"follow_updates": True}})
     client.post("/api/robot/reset")
     with EventSocket(f"{server.ws_url}/ws/events") as events:
-        source.control("arm", "auto")
-        source.control("heading", 0.0)
-        source.control("hold", True)
+        source.set_arm("auto")
+        source.set_heading(0.0)
+        source.hold(True)
         events.wait_for(lambda e: e["type"] == "pointing_started" and e["compass"] == "N")
-        source.control("heading", 45.0)
+        source.set_heading(45.0)
         updated = events.wait_for(
             lambda e: e["type"] == "pointing_updated" and 40.0 < e["heading_deg"] < 60.0
         )
-        source.control("hold", False)
+        source.hold(False)
         ended = events.wait_for(lambda e: e["type"] == "pointing_ended")
     assert updated["compass"] == "NE" and updated["arm"] == "right"
     assert ended["t"] > updated["t"]
@@ -231,3 +232,21 @@ def test_landing_page_and_openapi(client):
     assert bundle.status_code == 200 and len(bundle.content) > 100_000
     info = client.get("/api/info").json()
     assert info["source"] == "synthetic" and info["viser_url"] is None
+
+
+def test_event_schema_is_served_and_every_event_sent_matches_it(server, client):
+    schema = client.get("/api/schema/events").json()
+    kinds = {ref["$ref"].rsplit("/", 1)[-1] for ref in schema["oneOf"]}
+    assert {"PointingStarted", "PointingEnded", "WallHit", "ConfigChanged"} <= kinds
+    started = schema["$defs"]["PointingStarted"]
+    assert started["properties"]["type"]["const"] == "pointing_started"
+    assert {"type", "t", "body_id", "heading_deg", "speed"} <= set(started["required"])
+    assert "elevation_deg" not in started["required"]
+    client.patch("/api/config", json={"detection": {"hold_s": 0.9}})
+    events = client.get("/api/events", params={"limit": 1000}).json()["events"]
+    assert {"config_changed", "pointing_started"} <= {e["type"] for e in events}
+    validator = jsonschema.Draft202012Validator(schema)
+    for event in events:
+        validator.validate(event)
+    with pytest.raises(jsonschema.ValidationError):
+        validator.validate({"type": "pointing_started", "t": 1.0})  # no body, no heading

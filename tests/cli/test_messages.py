@@ -146,13 +146,13 @@ def test_send_missing_file_is_named_before_connecting(tmp_path: Path) -> None:
 def test_serve_replay_of_a_missing_file_names_it(tmp_path: Path) -> None:
     missing = tmp_path / "gone.jsonl"
     result = subprocess.run(
-        [sys.executable, "-m", "app", "serve", "--source", "replay", "--file", str(missing),
+        [sys.executable, "-m", "app", "serve", "--source", f"replay:{missing}",
          "--port", "0", "--viser-port", "0"],
         capture_output=True, text=True, timeout=60, cwd=tmp_path,
         env={"PYTHONPATH": str(REPO), "PATH": ""},
     )  # fmt: skip
     assert result.returncode == 2
-    assert f"error: --file {missing}: no such file" in result.stderr
+    assert f"error: --source replay:{missing}: no such file" in result.stderr
     assert "cannot serve" not in result.stderr
 
 

@@ -130,11 +130,11 @@ def test_default_camera_frames_person_ray_and_both_diagrams_apart(page, server):
     # slowly software WebGL draws on a busy machine; each heading is checked from the geometry.
     source = server.runtime.source
     headings = (315.0, 45.0, 90.0, 270.0, 0.0, 180.0, 135.0)
-    source.control("heading", headings[0])
-    source.control("hold", True)
+    source.set_heading(headings[0])
+    source.hold(True)
     try:
         for heading in headings:
-            source.control("heading", heading)
+            source.set_heading(heading)
             _wait(lambda h=heading: _ray_heading_is(server, h), f"the ray at {heading}°", 30.0)
             _check_layout(server, panel_left, f"pointing {heading:.0f}°")
         # The picture agrees with the projection: pink along the last ray, orange on the body.
@@ -157,8 +157,8 @@ def test_default_camera_frames_person_ray_and_both_diagrams_apart(page, server):
         chest, _ = project(joints[[20]], OVERVIEW, WIDTH, HEIGHT)  # SpineShoulder
         assert _near(image, chest[0], _shown(OPERATOR), 14, 80) > 0, "no orange where projected"
     finally:
-        source.control("hold", False)
-        source.control("mode", "auto")
+        source.hold(False)
+        source.set_mode("auto")
 
 
 def _ray_heading_is(server, heading: float) -> bool:
