@@ -112,8 +112,8 @@ class TopViewLayer:
         c, r = TOPVIEW_CENTER, TOPVIEW_RADIUS_M
         body = featured_body(state)
         if body is None:
-            self.points.batched_scales = np.zeros(4)
-            self.lines.points = np.zeros((4, 2, 3))
+            self.points.batched_scales = np.zeros(4, np.float32)
+            self.lines.points = np.zeros((4, 2, 3), np.float32)
             self._set_text(body_state(None))
             self.direction = None
             return
