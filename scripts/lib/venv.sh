@@ -53,9 +53,11 @@ ensure_venv() {
     echo "creating the project environment .venv ($(python3 -V 2>&1)) ..." >&2
     python3 -m venv .venv
   fi
-  # Reinstall only when the dependencies or the requested extras changed.
-  stamp="$(cat pyproject.toml | cksum | cut -d' ' -f1)-$extras"
-  if [ "$(cat .venv/.pointbot-installed 2>/dev/null)" != "$stamp" ]; then
+  # Reinstall only when pyproject.toml changed or extras are asked for that are not installed
+  # (the demo needs none, so it reuses what scripts/test installed).
+  stamp="$(cksum <pyproject.toml | cut -d' ' -f1)-$extras"
+  installed="$(cat .venv/.pointbot-installed 2>/dev/null || true)"
+  if [ "$installed" != "$stamp" ] && { [ -n "$extras" ] || [ "${installed%-*}" != "${stamp%-*}" ]; }; then
     echo "installing pointbot$([ -n "$extras" ] && echo "[$extras]") into .venv ..." >&2
     .venv/bin/python3 -m pip install -q --disable-pip-version-check --upgrade pip
     .venv/bin/python3 -m pip install -q --disable-pip-version-check -e "$spec"
