@@ -30,7 +30,6 @@ from app.scene.source_controls import build_source_folder
 log = logging.getLogger("pointbot.scene")
 
 
-
 class PointbotGui:
     """Builds the panel once; :meth:`update` refreshes the status and the event log."""
 
