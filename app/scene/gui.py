@@ -43,7 +43,7 @@ class PointbotGui:
         with gui.add_folder("Status"):
             self.status = gui.add_markdown("starting…")
         # What a demo operator uses first; the tuning below starts collapsed.
-        self.source_info, self.source_mode = build_source_folder(gui, runtime)
+        self.source_info, self.source_mode, self.source_hold = build_source_folder(gui, runtime)
         self._build_camera_folder(gui)
         with gui.add_folder("Robot"):
             dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
@@ -206,6 +206,10 @@ class PointbotGui:
         mode = detail.get("mode")
         if self.source_mode is not None and mode not in (None, self.source_mode.value):
             self.source_mode.value = mode  # the dropdown shows what the source does
+        holding = detail.get("holding")
+        hold = self.source_hold
+        if hold is not None and isinstance(holding, bool) and hold.value != holding:
+            hold.value = holding
         if "mode" in detail:  # the demo: what it does, and who is in view (as drawn)
             info += f" · operator {detail['mode']} · sensor noise {detail.get('noise', 0):.1f}"
             info += f"  \nin view: passers-by {counts.people} · noise skeletons {counts.rejected}"

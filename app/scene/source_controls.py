@@ -17,13 +17,15 @@ from app.device.synthetic import ACTION_KINDS
 from app.live.runtime import Runtime
 
 
-def build_source_folder(gui: viser.GuiApi, runtime: Runtime) -> tuple[Any, Any]:
-    """Builds the folder; returns its info markdown and the mode dropdown (None without one)."""
+def build_source_folder(gui: viser.GuiApi, runtime: Runtime) -> tuple[Any, Any, Any]:
+    """Builds the folder; returns its info markdown, the mode dropdown and the keep-pointing
+    checkbox (both None for a source without controls), which the panel keeps in step with
+    what the source does."""
     source = runtime.source
     with gui.add_folder("Source"):
         info = gui.add_markdown(f"**{runtime.source_name}**")
         if not isinstance(source, InteractiveSource):
-            return info, None
+            return info, None, None
         mode = gui.add_dropdown(
             "Operator",
             ("auto", "manual") if source.guided else ("manual",),
@@ -79,7 +81,9 @@ def build_source_folder(gui: viser.GuiApi, runtime: Runtime) -> tuple[Any, Any]:
 
         point.on_click(do_point)
 
-        def do_hold(_: Any) -> None:
+        def do_hold(event: viser.GuiEvent) -> None:
+            if event.client is None:
+                return  # the panel showing what the source does, not a control
             source.hold(hold.value)
             if hold.value:
                 mode.value = "manual"
@@ -94,7 +98,7 @@ def build_source_folder(gui: viser.GuiApi, runtime: Runtime) -> tuple[Any, Any]:
         do_action.on_click(do_everyday)
         passer.on_click(lambda _: source.add_passer_by())
         ghost.on_click(lambda _: source.add_ghost())
-        return info, mode
+        return info, mode, hold
 
 
 def _arm_choice(value: str) -> ArmChoice:

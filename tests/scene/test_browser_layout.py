@@ -137,6 +137,10 @@ def test_default_camera_frames_person_ray_and_both_diagrams_apart(page, server):
             source.set_heading(heading)
             _wait(lambda h=heading: _ray_heading_is(server, h), f"the ray at {heading}°", 30.0)
             _check_layout(server, panel_left, f"pointing {heading:.0f}°")
+        # The panel shows what the source does, however it was told (here: not by the panel).
+        gui = scene.gui
+        _wait(lambda: gui.source_hold.value is True, "Keep pointing checked", 10.0)
+        _wait(lambda: gui.source_mode.value == "manual", "Operator: manual", 10.0)
         # The picture agrees with the projection: pink along the last ray, orange on the body.
         rays = scene.bodies.rays.points.copy()
         ray = rays[0]
@@ -154,8 +158,10 @@ def test_default_camera_frames_person_ray_and_both_diagrams_apart(page, server):
         assert image.shape[:2] == (HEIGHT, WIDTH)
         assert pink >= 5, f"the ray's pink found at {pink} of 7 projected points"
         joints = scene.bodies.joints.batched_positions[:25]
-        chest, _ = project(joints[[20]], OVERVIEW, WIDTH, HEIGHT)  # SpineShoulder
-        assert _near(image, chest[0], _shown(OPERATOR), 14, 80) > 0, "no orange where projected"
+        # Below the shoulder bands (translucent, they tint the chest): hips and knees.
+        lower, _ = project(joints[[0, 13, 17]], OVERVIEW, WIDTH, HEIGHT)
+        orange = sum(_near(image, xy, _shown(OPERATOR), 10, 80) > 0 for xy in lower)
+        assert orange >= 2, f"the operator's orange found at {orange} of 3 projected joints"
     finally:
         source.hold(False)
         source.set_mode("auto")
