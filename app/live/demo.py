@@ -53,7 +53,7 @@ MAX_PASSERS = 4
 #: How long the virtual operator keeps the arm up once the gesture is recognised (s): long
 #: enough for a watcher to see the ray (>= 2 s per gesture), where the experiments' operator
 #: lowers it after 0.4 s.
-DEMO_LINGER_S = 2.4
+DEMO_LINGER_S = 3.4
 #: How long a ghost (noise) skeleton stays in view (s).
 GHOST_S = 3.0
 
