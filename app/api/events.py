@@ -15,7 +15,7 @@ from fastapi import APIRouter, FastAPI, Query, WebSocket
 from app.api.deps import RuntimeDep
 from app.api.models import EventsOut
 from app.jsonio import dumps
-from app.live.bus import EventRecord
+from app.live.bus import EVENT_HISTORY, EventRecord
 from app.pipeline.events import event_json_schema
 
 #: Events a slow WebSocket client may fall behind before events to it are dropped (and counted).
@@ -31,12 +31,22 @@ _GONE: Any = object()
 @router.get("/api/events", response_model=EventsOut)
 def events(
     runtime: RuntimeDep,
-    since: int = Query(0, ge=0, description="Return events with id greater than this."),
-    limit: int = Query(100, ge=1, le=1000),
+    since: int | None = Query(
+        None,
+        ge=0,
+        description="Page forward: the events with id greater than this, oldest first. "
+        "Without it, the newest `limit` events.",
+    ),
+    limit: int = Query(100, ge=1, le=EVENT_HISTORY, description="At most this many."),
 ) -> EventsOut:
-    """The bounded event history, oldest first; ids increase by one per event."""
+    """The bounded event history (oldest first in the list); ids increase by one per event.
+
+    Without ``since`` it is the newest ``limit`` events, what a client joining late wants;
+    ``limit`` reaches the whole history, and ``since`` pages through it from any id.
+    """
+    found = runtime.bus.latest(limit) if since is None else runtime.bus.since(since, limit)
     return EventsOut(
-        events=[record.to_json() for record in runtime.bus.since(since, limit)],
+        events=[record.to_json() for record in found],
         last_id=runtime.bus.last_id,
         oldest_id=runtime.bus.oldest_id,
     )

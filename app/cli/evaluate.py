@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from app.cli.tables import print_compact
 from app.config import PRESETS
 from app.device.frame_format import FrameFormatError
 from app.device.recordings import RecordingFormat
@@ -90,7 +91,7 @@ def _progress(console: Console, total: int, description: str) -> Iterator[_LazyP
 
 
 def _stdout_console() -> Console:
-    """Tables need ~110 columns; a pipe or file would otherwise get rich's 80."""
+    """Tables are drawn compact (they fit 80 columns); a pipe or file gets 120 for the notes."""
     out = Console()
     return out if out.is_terminal else Console(width=120)
 
@@ -183,9 +184,9 @@ def accuracy(
         return
     out = _stdout_console()
     if compare:
-        out.print(compare_table(runs))
+        print_compact(out, compare_table(runs))
         return
-    out.print(accuracy_table(runs[0]))
+    print_compact(out, accuracy_table(runs[0]))
     for line in target_lines(runs[0]):
         out.print(line)
     if "scenarios" in runs[0]:
@@ -223,7 +224,8 @@ def negatives(
     if as_json:
         print(json.dumps(result, indent=2))
         return
-    _stdout_console().print(negatives_table(result))
+    out = _stdout_console()
+    print_compact(out, negatives_table(result))
 
 
 @eval_app.command("real")
@@ -284,6 +286,6 @@ def real(
         print(json.dumps(result, indent=2))
         return
     out = _stdout_console()
-    out.print(positives_table(result))
-    out.print(real_negatives_table(result))
-    out.print(tradeoff_table(result["tradeoff"]))
+    print_compact(out, positives_table(result))
+    print_compact(out, real_negatives_table(result))
+    print_compact(out, tradeoff_table(result["tradeoff"]))

@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
+from app.cli.errors import fail, require_recording
 from app.cli.options import ConfigOption, PresetOption, SetOption, build_config
 from app.device.registry import resolve
 
@@ -43,7 +44,10 @@ def serve(
     ] = None,
     host: Annotated[str, typer.Option("--host", help="Interface for both servers.")] = "127.0.0.1",
     port: Annotated[
-        int, typer.Option("--port", help="REST/WebSocket API and landing page.")
+        int,
+        typer.Option(
+            "--port", help="REST/WebSocket API and landing page (moves to a free port if taken)."
+        ),
     ] = 8000,
     viser_port: Annotated[
         int, typer.Option("--viser-port", help="3D view (viser moves to a free port if taken).")
@@ -65,7 +69,7 @@ def serve(
     view: Annotated[bool, typer.Option("--view/--no-view", help="Serve the viser 3D view.")] = True,
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
-    from app.server import start_server
+    from app.server import PortsTaken, start_server
 
     console = Console(stderr=True)
     argument = scenario if source == "scenario" and scenario else file
@@ -73,9 +77,11 @@ def serve(
     if argument is not None:
         console.print(f"note: --file/--scenario are deprecated; use --source {spec}")
     try:
-        resolve(spec)
+        parsed = resolve(spec)
     except ValueError as error:
         raise typer.BadParameter(str(error), param_hint="--source") from None
+    if parsed.name == "replay":
+        require_recording(Path(str(parsed.options["path"])), "--source replay:")
     config = build_config(config_file, preset, overrides)
     try:
         server = start_server(
@@ -87,15 +93,10 @@ def serve(
             publish=publish or (),
             recordings_dir=recordings,
         )
-    except FileNotFoundError as error:  # a video or recording that is not there
-        console.print(f"[red]error:[/red] {error}")
-        raise typer.Exit(code=1) from None
-    except OSError as error:
-        console.print(f"[red]error:[/red] cannot serve on {host}:{port}: {error}")
-        raise typer.Exit(code=1) from None
-    except (ImportError, ValueError, RuntimeError) as error:
-        console.print(f"[red]error:[/red] {error}")
-        raise typer.Exit(code=1) from None
+    except PortsTaken as error:
+        fail(str(error), "stop the other server, or pass --port with a free port", code=1)
+    except (ImportError, ValueError, RuntimeError, OSError) as error:
+        fail(f"{source} source: {error}", code=1)
 
     stop = threading.Event()
 
@@ -103,7 +104,8 @@ def serve(
         stop.set()
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    print(f"pointbot {source}: API and landing page  {server.api_url}/", flush=True)
+    api_moved = f"  (port {port} was taken)" if port and server.port != port else ""
+    print(f"pointbot {source}: API and landing page  {server.api_url}/{api_moved}", flush=True)
     moved = (
         f"  (port {viser_port} was taken)"
         if viser_port and server.viser_port not in (None, viser_port)
@@ -115,7 +117,9 @@ def serve(
     for publisher in server.publishers:
         status = publisher.status()
         print(f"pointbot {source}: zenoh                 {status['endpoint']}", flush=True)
-    print("Ctrl-C stops.", flush=True)
+    print(
+        "Ctrl-C stops. (This terminal stays busy: run other commands in a second one.)", flush=True
+    )
     try:
         while not stop.wait(0.5):
             if not server.runtime.running:

@@ -10,7 +10,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Literal
 
-from app.device.frame_format import read_frames
+from app.device.frame_format import FrameFormatError, read_frames
 from app.device.ntu import read_ntu
 from app.pipeline.skeleton import Frame
 
@@ -43,12 +43,40 @@ def read_recording(
     fmt: RecordingFormat = "auto",
     on_warning: Callable[[str], None] | None = None,
 ) -> Iterator[Frame]:
-    """Frames of a recording, lazily; errors are ``FrameFormatError`` naming file and line."""
+    """Frames of a recording, lazily; errors are ``FrameFormatError`` naming file and line.
+
+    A file that is missing, unreadable or not text fails the same way, naming the file and what
+    to do, instead of a bare ``[Errno 2]`` or codec error.
+    """
     kind = recording_format(path, fmt)
     if kind == "ntu":
-        return read_ntu(path)
+        return _explained(path, read_ntu(path))
     if kind == "mcap":
         from app.device.mcap_recording import read_mcap_frames
 
-        return read_mcap_frames(path)
-    return read_frames(path, on_warning=on_warning)
+        return _explained(path, read_mcap_frames(path))
+    return _explained(path, read_frames(path, on_warning=on_warning))
+
+
+def _explained(path: str | Path, frames: Iterator[Frame]) -> Iterator[Frame]:
+    try:
+        yield from frames
+    except UnicodeDecodeError as error:
+        raise FrameFormatError(
+            str(path),
+            f"not a text recording (byte 0x{error.object[error.start]:02x} is not UTF-8); "
+            "expected pointbot JSONL frames, an MCAP recording or an NTU RGB+D .skeleton file",
+        ) from None
+    except FileNotFoundError:
+        raise FrameFormatError(
+            str(path),
+            "no such file; check the path (recordings are .jsonl, .mcap or .skeleton files)",
+        ) from None
+    except IsADirectoryError:
+        raise FrameFormatError(
+            str(path), "is a directory; pass the recordings in it, e.g. DIR/*.jsonl"
+        ) from None
+    except PermissionError:
+        raise FrameFormatError(str(path), "permission denied; check the file's mode") from None
+    except OSError as error:
+        raise FrameFormatError(str(path), f"cannot read: {error.strerror or error}") from None

@@ -50,6 +50,10 @@ Mode = OperatorMode
 #: Where passers-by walk: across the view, behind the operator (camera x, z in metres).
 PASSER_PATH = ((-3.0, 3.4), (3.0, 3.4))
 MAX_PASSERS = 4
+#: How long the virtual operator keeps the arm up once the gesture is recognised (s): long
+#: enough for a watcher to see the ray (>= 2 s per gesture), where the experiments' operator
+#: lowers it after 0.4 s.
+DEMO_LINGER_S = 3.4
 #: How long a ghost (noise) skeleton stays in view (s).
 GHOST_S = 3.0
 
@@ -171,7 +175,9 @@ class DemoSource(PulledSource):
     def _operator_frame(self, t: float) -> Frame:
         if self.mode == "auto" and self.sim is not None:
             if self._guide is None or self.sim.t < self._guide_sim_t:
-                self._guide = HallwayOperator(self.sim, self.config, self._rng)
+                self._guide = HallwayOperator(
+                    self.sim, self.config, self._rng, linger_s=DEMO_LINGER_S
+                )
             self._guide_sim_t = self.sim.t
             return self._guide.frame(t)
         frame = self._manual.read()

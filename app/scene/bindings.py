@@ -10,6 +10,7 @@ hints come from the config model's ``Field`` bounds and descriptions.
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -49,6 +50,10 @@ def config_value(config: PointbotConfig, path: str) -> Any:
     return value
 
 
+#: Refusals of one control this close together are one attempt (s).
+REFUSAL_WINDOW_S = 1.5
+
+
 class ConfigBindings:
     """Dotted config paths bound to GUI inputs, kept equal to the runtime's config."""
 
@@ -56,7 +61,20 @@ class ConfigBindings:
         self.runtime = runtime
         self.handles: dict[str, Any] = {}
         self._lock = threading.Lock()
+        self._refused: dict[str, tuple[Any, float]] = {}
         runtime.on_config(self._config_changed)
+
+    def _new_refusal(self, path: str, value: Any) -> bool:
+        """Whether a refused value is a new attempt, not the same one arriving again.
+
+        A slider sends its value several times while it moves and once more as it springs
+        back: every refusal within ``REFUSAL_WINDOW_S`` of the previous one on the same control
+        belongs to the same attempt.
+        """
+        now = time.monotonic()
+        previous = self._refused.get(path)
+        self._refused[path] = (value, now)
+        return previous is None or now - previous[1] > REFUSAL_WINDOW_S
 
     def bind(self, path: str, handle: Any, cast: Callable[[Any], Any] = lambda v: v) -> Any:
         self.handles[path] = handle
@@ -71,12 +89,16 @@ class ConfigBindings:
             try:
                 self.runtime.patch_config(nest(path, value), origin="gui")
             except ValidationError as error:
+                handle.value = config_value(self.runtime.config, path)
+                if not self._new_refusal(path, value):
+                    return  # the same drag or click again: one input error, one notification
                 problem = validation_message(error)
                 self.runtime.input_errors.count("config", problem)
-                handle.value = config_value(self.runtime.config, path)
                 event.client.add_notification(
                     title=f"{path} refused", body=problem, auto_close_seconds=5.0, color="red"
                 )
+            else:
+                self._refused.pop(path, None)
 
         return handle
 

@@ -19,13 +19,14 @@ from typing import Any
 
 import viser
 
-from app.device.interactive import ArmChoice, InteractiveSource
-from app.device.synthetic import ACTION_KINDS
 from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot
 from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 from app.scene.bindings import ConfigBindings, checkbox, dropdown, slider
+from app.scene.camera import PRESETS
+from app.scene.describe import body_state, featured_body, in_view
 from app.scene.gui_pointing import add_criterion_controls, add_sensor_controls
+from app.scene.source_controls import build_source_folder
 from app.scene.source_info import source_summary
 
 log = logging.getLogger("pointbot.scene")
@@ -43,7 +44,22 @@ class PointbotGui:
 
         with gui.add_folder("Status"):
             self.status = gui.add_markdown("starting…")
-        with gui.add_folder("Detection"):
+        # What a demo operator uses first; the tuning below starts collapsed.
+        self.source_info, self.source_mode, self.source_hold = build_source_folder(gui, runtime)
+        self._build_camera_folder(gui)
+        with gui.add_folder("Robot"):
+            dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
+            checkbox(gui, b, "robot.follow_updates", "Follow updates")
+            self.robot_status = gui.add_markdown("")
+            self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
+            self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
+            self.reset = gui.add_button("Reset", icon=viser.Icon.REFRESH)
+            self.pause.on_click(lambda _: self._set_paused(True))
+            self.resume.on_click(lambda _: self._set_paused(False))
+            self.reset.on_click(lambda _: self._reset_robot())
+        with gui.add_folder("Events"):
+            self.log = gui.add_markdown("no events yet")
+        with gui.add_folder("Detection", expand_by_default=False):
             dropdown(gui, b, "preset", "Preset", ("robust", "paper", "custom"))
             self.tolerance = slider(gui, b, "detection.tolerance_m", "Tolerance (m)", 0.01, 0.01)
             self.hold = slider(gui, b, "detection.hold_s", "Hold time (s)", 0.05, 0.0, 5.0)
@@ -71,106 +87,38 @@ class PointbotGui:
             slider(gui, b, "filter.min_cutoff_hz", "Min cutoff (Hz)", 0.1, 0.1, 10.0)
             slider(gui, b, "filter.beta", "Beta", 0.1, 0.0, 20.0)
             slider(gui, b, "filter.d_cutoff_hz", "Speed cutoff (Hz)", 0.1, 0.1, 10.0)
-        with gui.add_folder("Speed"):
+        with gui.add_folder("Speed", expand_by_default=False):
             slider(gui, b, "speed.v_min", "V min (px/s)", 0.1, 0.0, 20.0)
             slider(gui, b, "speed.v_max", "V max (px/s)", 0.1, 0.0, 20.0)
             slider(gui, b, "speed.h_min_m", "H at V min (m)", 0.05, -1.5, 1.5)
             slider(gui, b, "speed.h_max_m", "H at V max (m)", 0.05, -1.5, 1.5)
-        with gui.add_folder("Robot"):
-            dropdown(gui, b, "robot.controller", "Controller", ("feedback", "open-loop"))
-            checkbox(gui, b, "robot.follow_updates", "Follow updates")
-            self.robot_status = gui.add_markdown("")
-            self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
-            self.resume = gui.add_button("Start", icon=viser.Icon.PLAYER_PLAY, visible=False)
-            self.reset = gui.add_button("Reset", icon=viser.Icon.REFRESH)
-            self.pause.on_click(lambda _: self._set_paused(True))
-            self.resume.on_click(lambda _: self._set_paused(False))
-            self.reset.on_click(lambda _: self._reset_robot())
         add_sensor_controls(gui, b)
-        self._build_source_folder(gui)
         with gui.add_folder("Recording", expand_by_default=False):
             self.record = gui.add_button("Start recording", icon=viser.Icon.PLAYER_RECORD)
             self.record_status = gui.add_markdown("not recording")
             self.record.on_click(lambda _: self._toggle_recording())
-        with gui.add_folder("Events"):
-            self.log = gui.add_markdown("no events yet")
         self._log_id = -1
         self._last_status = 0.0
         self._status_text = ""
         self._robot_text = ""
 
-    # ---- source controls -----------------------------------------------------------------------
+    # ---- camera presets ------------------------------------------------------------------------
 
-    def _build_source_folder(self, gui: viser.GuiApi) -> None:
-        source = self.runtime.source
-        with gui.add_folder("Source"):
-            self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
-            if not isinstance(source, InteractiveSource):
-                return
-            mode = gui.add_dropdown(
-                "Operator",
-                ("auto", "manual") if source.guided else ("manual",),
-                initial_value=source.mode,
-                hint="auto: the virtual operator guides the robot; manual: you point.",
-            )
-            heading = gui.add_slider(
-                "Heading (°)", min=0, max=355, step=5, initial_value=0,
-                hint="Map heading the synthetic person points at (0 = north, clockwise).",
-            )  # fmt: skip
-            arm = gui.add_dropdown("Arm", ("auto", "left", "right"), initial_value="auto")
-            speed_hand = gui.add_slider(
-                "Speed hand H (m)", min=-0.6, max=0.6, step=0.05, initial_value=0.0,
-                hint="The other hand's height minus the head's (equation 2).",
-            )  # fmt: skip
-            point = gui.add_button("Point", icon=viser.Icon.HAND_FINGER)
-            hold = gui.add_checkbox(
-                "Keep pointing", False,
-                hint="Hold the arm up; move the heading and speed-hand sliders to steer live.",
-            )  # fmt: skip
-            action = gui.add_dropdown(
-                "Not pointing", ACTION_KINDS, initial_value=ACTION_KINDS[0],
-                hint="Everyday actions that bring a hand to shoulder height: the robust preset "
-                "must not take them for pointing.",
-            )  # fmt: skip
-            do_action = gui.add_button("Do action", icon=viser.Icon.PLAYER_PLAY)
-            passer = gui.add_button("Add passer-by", icon=viser.Icon.WALK)
-            ghost = gui.add_button(
-                "Add noise skeleton", icon=viser.Icon.GHOST,
-                hint="A sensor ghost for 3 s: the plausibility checks must reject it.",
-            )  # fmt: skip
-            noise = gui.add_slider(
-                "Sensor noise", min=0.0, max=3.0, step=0.1,
-                initial_value=float(source.noise_level),
-                hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
-            )  # fmt: skip
-            mode.on_update(lambda _: source.set_mode("auto" if mode.value == "auto" else "manual"))
-            heading.on_update(lambda _: source.set_heading(heading.value))
-            arm.on_update(lambda _: source.set_arm(_arm_choice(arm.value)))
-            speed_hand.on_update(lambda _: source.set_speed_hand(speed_hand.value))
-            noise.on_update(lambda _: source.set_noise(noise.value))
+    def _build_camera_folder(self, gui: viser.GuiApi) -> None:
+        with gui.add_folder("Camera"):
+            views = gui.add_button_group("View", tuple(PRESETS))
+            views.on_click(lambda event: self._look(event.client, str(views.value)))
 
-            def do_point(_: Any) -> None:
-                source.point()
-                mode.value = "manual"
-
-            point.on_click(do_point)
-
-            def do_hold(_: Any) -> None:
-                source.hold(hold.value)
-                if hold.value:
-                    mode.value = "manual"
-
-            hold.on_update(do_hold)
-
-            def do_everyday(_: Any) -> None:
-                source.perform_action(action.value)
-                hold.value = False
-                mode.value = "manual"
-
-            do_action.on_click(do_everyday)
-            passer.on_click(lambda _: source.add_passer_by())
-            ghost.on_click(lambda _: source.add_ghost())
-            self.source_mode = mode
+    @staticmethod
+    def _look(client: viser.ClientHandle | None, preset: str) -> None:
+        """Moves the camera of the browser that asked (other browsers keep theirs)."""
+        pose = PRESETS.get(preset)
+        if client is None or pose is None:
+            return
+        with client.atomic():
+            client.camera.fov = math.radians(pose.fov_deg)
+            client.camera.position = pose.position
+            client.camera.look_at = pose.look_at
 
     # ---- actions ---------------------------------------------------------------------------
 
@@ -193,7 +141,9 @@ class PointbotGui:
 
     # ---- per-frame refresh ---------------------------------------------------------------------
 
-    def update(self, snapshot: Snapshot, scene_stats: dict[str, Any]) -> None:
+    def update(
+        self, snapshot: Snapshot, scene_stats: dict[str, Any], noise_ids: set[str] | None = None
+    ) -> None:
         """Refreshes the text panels, at most 5 times a second (markdown is not free)."""
         now = time.monotonic()
         if now - self._last_status < 0.2:
@@ -201,25 +151,14 @@ class PointbotGui:
         self._last_status = now
         rt = self.runtime
         rec = snapshot.recognizer
-        gesture = rec.gesture
         operator = rec.operator_id or "none"
-        if gesture is not None:
-            state = (
-                f"pointing {gesture.arm} · **{gesture.compass}** "
-                f"{gesture.heading_deg:.0f}° · speed {gesture.speed:.2f} px/s"
-            )
-        else:
-            op = next((b for b in rec.bodies if b.is_operator), None)
-            holding = next((b for b in rec.bodies if b.phase == "holding"), None)
-            if holding is not None:
-                state = f"{holding.id} holding {holding.hold_progress:.0%}"
-            else:
-                state = op.phase if op is not None else "idle"
-        people = len([b for b in rec.bodies if not b.stale])
-        noise = len([b for b in rec.bodies if b.rejected is not None and not b.stale])
+        state = body_state(featured_body(rec))
+        if rec.gesture is not None:
+            state += f" · speed {rec.gesture.speed:.2f} px/s"
+        counts = in_view(rec, noise_ids)
         text = (
-            f"**Operator** {operator} · **bodies** {people} ({noise} rejected)  \n"
             f"**State** {state}  \n"
+            f"**In view** {counts} (operator id: {operator})  \n"
             f"**Frame rate** {rt.stats.frame_rate_hz:.1f} Hz · **recognizer** "
             f"{rt.stats.recognizer_ms:.2f} ms · **scene** "
             f"{scene_stats.get('render_ms', 0):.1f} ms  \n"
@@ -263,13 +202,23 @@ class PointbotGui:
         )
         if rec_text != self.record_status.content:
             self.record_status.content = rec_text
-        info = source_summary(rt.source_name, rt.source.status())
+        source_status = rt.source.status()
+        detail = source_status.detail
+        mode = detail.get("mode")
+        if self.source_mode is not None and mode not in (None, self.source_mode.value):
+            self.source_mode.value = mode  # the dropdown shows what the source does
+        holding = detail.get("holding")
+        hold = self.source_hold
+        if hold is not None and isinstance(holding, bool) and hold.value != holding:
+            hold.value = holding
+        if "mode" in detail:  # the demo: what it does, and who is in view (as drawn)
+            info = f"**{rt.source_name}** · {source_status.frame_rate_hz:.0f} Hz"
+            info += f" · operator {detail['mode']} · sensor noise {detail.get('noise', 0):.1f}"
+            info += f"  \nin view: passers-by {counts.people} · noise skeletons {counts.rejected}"
+        else:  # a camera: resolution, rate and latency; other sources their first details
+            info = source_summary(rt.source_name, source_status)
         if info != self.source_info.content:
             self.source_info.content = info
-
-
-def _arm_choice(value: str) -> ArmChoice:
-    return "left" if value == "left" else "right" if value == "right" else "auto"
 
 
 def _event_line(record: EventRecord) -> str:

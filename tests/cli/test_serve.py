@@ -41,7 +41,7 @@ def _urls(process: subprocess.Popen[str]) -> tuple[str, str, list[str]]:
         if not line:
             break
         lines.append(line)
-        if m := re.search(r"API and landing page\s+(http://\S+?)/?$", line):
+        if m := re.search(r"API and landing page\s+(http://\S+?)/?(?:\s|$)", line):
             api = m.group(1)
         if m := re.search(r"3D view \(viser\)\s+(http://\S+)", line):
             viser = m.group(1)
@@ -58,12 +58,15 @@ def test_serve_prints_the_real_ports_and_stops_on_a_signal(sig, tmp_path):
     blocker.bind(("127.0.0.1", 0))
     blocker.listen()
     taken = blocker.getsockname()[1]
-    process = _serve("--port", "0", "--viser-port", str(taken), cwd=tmp_path)
+    # The API's requested port is taken as well: it moves like viser's and says so.
+    process = _serve("--port", str(taken), "--viser-port", str(taken), cwd=tmp_path)
     try:
         api, viser, lines = _urls(process)
         viser_port = int(viser.rsplit(":", 1)[1])
-        assert viser_port != taken
-        assert any(f"(port {taken} was taken)" in line for line in lines)
+        assert viser_port != taken and int(api.rsplit(":", 1)[1]) != taken
+        moved = [line for line in lines if f"(port {taken} was taken)" in line]
+        assert any("API and landing page" in line for line in moved), lines
+        assert any("3D view" in line for line in moved), lines
         with httpx.Client(timeout=WAIT_S, trust_env=False) as client:
             info = client.get(f"{api}/api/info").json()
             assert info["viser_url"] == viser and info["source"] == "synthetic"
