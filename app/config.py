@@ -18,7 +18,9 @@ PresetName = Literal["robust", "paper"]
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    # strict: a config is a control surface; "1.5" is not a number and "yes" is not a bool
+    # (pydantic's lax mode would accept both). An int still counts as a float.
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, strict=True)
 
 
 class DetectionConfig(_Section):
@@ -218,6 +220,24 @@ class OperatorConfig(_Section):
     )
 
 
+class SourceConfig(_Section):
+    """How the live pipeline treats its frame source (the dead-man rule)."""
+
+    stall_timeout_s: float = Field(
+        1.0,
+        gt=0.0,
+        le=10.0,
+        description="With no frame for this long (wall clock), the operator's gesture ends "
+        "(reason source_stalled), tracking is lost and the robot stops (s).",
+    )
+    max_tracks: int = Field(
+        64,
+        ge=1,
+        le=1024,
+        description="The most bodies tracked at once; the longest unseen are dropped first.",
+    )
+
+
 class SensorConfig(_Section):
     """Where the sensor stands on the map."""
 
@@ -394,6 +414,7 @@ class PointbotConfig(_Section):
     operator: OperatorConfig = Field(default_factory=OperatorConfig)
     sensor: SensorConfig = Field(default_factory=SensorConfig)
     robot: RobotConfig = Field(default_factory=RobotConfig)
+    source: SourceConfig = Field(default_factory=SourceConfig)
 
     def with_preset(self, name: PresetName) -> PointbotConfig:
         """A copy with the preset's values applied over this config's other settings."""

@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from app.device import json_limits
+
 from app.joint_sets import (
     JOINT_SETS,
     NATIVE_UNITS,
@@ -104,14 +106,14 @@ def parse_header(obj: Any, where: str = "header") -> Header:
     return Header(joint_set=joint_set, units=units, version=version)
 
 
-def decode_json(text: str | bytes, where: str) -> Any:
-    """Decodes one JSON document, with the size limit and a located error."""
-    if len(text) > MAX_LINE_BYTES:
-        raise FrameFormatError(where, f"line is {len(text)} bytes, over the {MAX_LINE_BYTES} limit")
+def decode_json(text: str | bytes, where: str, max_bytes: int | None = MAX_LINE_BYTES) -> Any:
+    """Decodes one JSON document, with the size and nesting limits and a located error."""
+    if max_bytes is not None and len(text) > max_bytes:
+        raise FrameFormatError(where, f"line is {len(text)} bytes, over the {max_bytes} limit")
     try:
-        return json.loads(text)
-    except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise FrameFormatError(where, f"malformed JSON: {error}") from None
+        return json_limits.loads(text)
+    except json_limits.JsonLimitError as error:
+        raise FrameFormatError(where, str(error)) from None
 
 
 def parse_frame_line(

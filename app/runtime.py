@@ -29,6 +29,7 @@ from app.config import PRESETS, PointbotConfig
 from app.device.source import EndOfStream, FrameSource
 from app.pipeline.recognizer import Event, Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
+from app.stall_watchdog import StallWatchdog
 
 log = logging.getLogger("pointbot.runtime")
 
@@ -250,6 +251,8 @@ class Runtime:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._last_t = -math.inf
+        self.watchdog = StallWatchdog(lambda: self.config.source.stall_timeout_s)
+        """The dead-man rule: a silent source ends the gesture and stops the robot."""
         self.recorder: Any = None
         """An object with ``write(frame)`` the loop feeds every frame to (the recordings)."""
         from app.recording_link import RecordingManager
@@ -399,6 +402,7 @@ class Runtime:
             self._recognizer.reset()
             self.stats.restarts += 1
         self._last_t = frame.t
+        self.watchdog.frame_seen()
         started = time.perf_counter()
         events = self._recognizer.process(frame)
         elapsed = time.perf_counter() - started
@@ -422,6 +426,21 @@ class Runtime:
         snapshot = self._publish_snapshot(frame)
         for hook in self._frame_hooks:
             hook(snapshot)
+        return published
+
+    def source_stalled(self) -> list[dict[str, Any]]:
+        """The dead-man rule, on the loop thread: ends the operator's gesture
+        (``pointing_ended``, reason ``source_stalled``), loses tracking, stops the robot."""
+        events = self._recognizer.source_stalled("source_stalled")
+        published = [self.bus.publish(e) for e in events]
+        last = self._snapshot.frame
+        if self.robot is not None:
+            try:
+                # The stop applies at once (a zero step): the robot must not wait for a frame.
+                self.robot.handle(events, Frame(last.t if last is not None else 0.0))
+            except Exception as error:
+                self._loop_error(error)
+        self._publish_snapshot(Frame(last.t) if last is not None else None)
         return published
 
     def _publish_snapshot(self, frame: Frame | None) -> Snapshot:
@@ -457,13 +476,17 @@ class Runtime:
             try:
                 self._apply_pending()
                 try:
-                    frame = self.source.read(0.1)
+                    frame = self.source.read(self.watchdog.read_timeout())
                 except EndOfStream:  # a finite source is done: keep serving what it showed
                     self.stats.finished = True
-                    self._stop.wait(0.1)
+                    if self.watchdog.check():
+                        self.source_stalled()
+                    self._stop.wait(self.watchdog.read_timeout())
                     continue
                 if frame is None:
                     self.stats.stalled()
+                    if self.watchdog.check():
+                        self.source_stalled()
                     continue
                 self.process_frame(frame)
             except Exception as error:  # one bad frame must never end the loop

@@ -18,8 +18,10 @@ from tests.server_support import WAIT_S, EventSocket, frame_objects, gesture
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory):
     """The paper preset (no filter), so detection times are exact frame times."""
+    # The dead-man rule would end the gesture between tests; these build on one gesture.
+    config = preset_config("paper").patched({"source": {"stall_timeout_s": 10.0}})
     running = start_server(
-        preset_config("paper"),
+        config,
         "ingest",
         viser_port=None,
         recordings_dir=tmp_path_factory.mktemp("recordings"),
@@ -174,6 +176,29 @@ def test_a_nan_joint_is_refused_and_nothing_else_is_disturbed(first_gesture, cli
     assert server_state["operator_id"] == "1"
 
 
+def _wait_accepted(client: httpx.Client, accepted: int) -> dict:
+    """Health once the ingest source accepted ``accepted`` frames and the pipeline read them."""
+    deadline = time.monotonic() + WAIT_S
+    while time.monotonic() < deadline:
+        health = client.get("/api/health").json()
+        detail = health["source_status"]["detail"]
+        if detail["accepted"] >= accepted and detail["queued"] == 0:
+            return health
+        time.sleep(0.02)
+    raise AssertionError(f"the ingest source never accepted {accepted} frames")
+
+
+def _wait_frames(client: httpx.Client, frames: int) -> dict:
+    """Health once the pipeline has processed ``frames`` frames in all."""
+    deadline = time.monotonic() + WAIT_S
+    while time.monotonic() < deadline:
+        health = client.get("/api/health").json()
+        if health["frames"] >= frames:
+            return health
+        time.sleep(0.02)
+    raise AssertionError(f"the pipeline never reached {frames} frames")
+
+
 def _wait_state_t(client: httpx.Client, t: float) -> dict:
     deadline = time.monotonic() + WAIT_S
     while time.monotonic() < deadline:
@@ -276,8 +301,8 @@ def test_a_producer_that_never_reads_replies_is_not_stalled(first_gesture, serve
     with connect(url, proxy=None, open_timeout=WAIT_S) as socket:
         for i in range(count):
             socket.send(json.dumps({"t": t0 + i / 30, "bodies": []}))
-        last_t = t0 + (count - 1) / 30
-        _wait_state_t(client, last_t)
+        # (a connection is a producer with its own time base: its t is not the stream's)
+        _wait_accepted(client, before + count)
     health = client.get("/api/health").json()
     assert health["source_status"]["detail"]["accepted"] == before + count
     assert health["loop_errors"] == 0
@@ -285,6 +310,7 @@ def test_a_producer_that_never_reads_replies_is_not_stalled(first_gesture, serve
 
 def test_ws_frames_can_reply_to_errors_only(first_gesture, server, client):
     t0 = client.get("/api/state").json()["t"] + 1000.0
+    frames = client.get("/api/health").json()["frames"]
     url = f"{server.ws_url}/ws/frames?ack=errors"
     with connect(url, proxy=None, open_timeout=WAIT_S) as socket:
         socket.send(json.dumps({"t": t0, "bodies": []}))
@@ -294,7 +320,7 @@ def test_ws_frames_can_reply_to_errors_only(first_gesture, server, client):
         assert reply["error"] == "frame_format" and "does not increase" in reply["message"]
         with pytest.raises(TimeoutError):
             socket.recv(timeout=0.5)  # the good frames got no reply
-    _wait_state_t(client, t0 + 1)
+    _wait_frames(client, frames + 2)
 
 
 def test_event_sockets_that_hang_up_are_unsubscribed_at_once(first_gesture, server):

@@ -7,19 +7,25 @@ others: an invalid frame raises :class:`~app.frame_format.FrameFormatError` (or 
 the :class:`IngestReport` of a multi-line body) and is counted. The queue is bounded; under
 overload the *oldest* frame is dropped (a pointing recognizer wants the newest pose) and counted.
 
-``t`` must increase across everything submitted, as in a file: a frame that goes back in time is
-rejected, since the recognizer's hold timing depends on it.
+Every producer has its own clock (:mod:`app.device.producer_clock`): ``t`` must increase among
+one producer's frames, as in a file (the recognizer's hold timing depends on it), and frames are
+moved onto one increasing stream. A producer is named by the ``producer`` argument: each
+WebSocket connection is one, each HTTP producer id is one, unnamed HTTP posts share one. Bodies of
+producers that give themselves a name (``?producer=cam-a``) are kept apart by prefixing their ids
+(``cam-a/1``); unnamed producers' ids pass unchanged, so one tracker's ids look as it sent them.
 """
 
 from __future__ import annotations
 
-import math
+import dataclasses
+import re
 import threading
 import time
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
+from app.device.producer_clock import ProducerClocks
 from app.device.source import Clock, RateMeter, SourceStatus
 from app.frame_format import (
     FrameFormatError,
@@ -36,6 +42,26 @@ MAX_REPORTED_ERRORS = 10
 #: A JSON Lines body with more frames than this is refused beyond them (10 s of 6 bodies at 30 Hz
 #: is 300 frames; this leaves room for batch uploads of a whole recording's minute).
 MAX_BODY_FRAMES = 10_000
+#: What a producer may call itself (it becomes the prefix of its bodies' ids).
+PRODUCER_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,31}$")
+DEFAULT_PRODUCER = "~default"
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class Producer:
+    """Who sent a frame: ``key`` selects its clock, ``prefix`` (if any) tags its body ids."""
+
+    key: str = DEFAULT_PRODUCER
+    prefix: str | None = None
+
+    @classmethod
+    def named(cls, name: str) -> Producer:
+        """A producer that names itself; raises FrameFormatError for a bad name."""
+        if not PRODUCER_NAME.match(name):
+            raise FrameFormatError(
+                "producer", f"{name[:40]!r} must be 1-32 letters, digits, '_', '.' or '-'"
+            )
+        return cls(key=name, prefix=name)
 
 
 @dataclass(slots=True)
@@ -66,7 +92,7 @@ class IngestSource:
         self._cond = threading.Condition()
         self._running = False
         self._stopped = False
-        self._last_t = -math.inf
+        self._clocks = ProducerClocks(self._clock)
         self._last_submit: float | None = None
         self._rate = RateMeter()
         self._frames = 0
@@ -76,26 +102,36 @@ class IngestSource:
         self._last_error: str | None = None
 
     # -- producer side ---------------------------------------------------------------------------
-    def submit_obj(self, obj: Any, where: str = "frame", header: Header | None = None) -> Frame:
-        """Validates and queues one decoded frame object; raises FrameFormatError if invalid."""
+    def submit_obj(
+        self,
+        obj: Any,
+        where: str = "frame",
+        header: Header | None = None,
+        producer: Producer | None = None,
+    ) -> Frame:
+        """Validates and queues one decoded frame object; raises FrameFormatError if invalid.
+
+        Returns the frame as the producer sent it (its own ``t`` and body ids).
+        """
         try:
             frame = frame_from_obj(obj, where, header or Header())
         except FrameFormatError as error:
             self._count_error(str(error))
             raise
-        self.submit_frame(frame, where)
-        return frame
+        return self.submit_frame(frame, where, producer)
 
-    def submit_line(self, text: str | bytes, where: str = "frame") -> Frame:
+    def submit_line(
+        self, text: str | bytes, where: str = "frame", producer: Producer | None = None
+    ) -> Frame:
         """Decodes, validates and queues one JSON frame (a WebSocket message)."""
         try:
             obj = decode_json(text, where)
         except FrameFormatError as error:
             self._count_error(str(error))
             raise
-        return self.submit_obj(obj, where)
+        return self.submit_obj(obj, where, producer=producer)
 
-    def submit_text(self, body: str | bytes) -> IngestReport:
+    def submit_text(self, body: str | bytes, producer: Producer | None = None) -> IngestReport:
         """Queues a JSON Lines body (an optional header line first); never raises on bad frames.
 
         Each line is judged on its own: the good ones are queued, the bad ones counted and their
@@ -128,7 +164,7 @@ class IngestSource:
                 except FrameFormatError as error:
                     self._count_error(str(error))
                     raise
-                self.submit_obj(obj, where, header)  # counts its own errors
+                self.submit_obj(obj, where, header, producer)  # counts its own errors
                 report.accepted += 1
             except FrameFormatError as error:
                 report.rejected += 1
@@ -136,16 +172,28 @@ class IngestSource:
                     report.errors.append(str(error))
         return report
 
-    def submit_frame(self, frame: Frame, where: str = "frame") -> None:
-        """Queues an already-built frame (in-process producers); t must increase."""
+    def submit_frame(
+        self, frame: Frame, where: str = "frame", producer: Producer | None = None
+    ) -> Frame:
+        """Queues an already-built frame (in-process producers); its producer's t must increase.
+
+        Returns ``frame`` (the producer's view); the queued copy is on the stream's time line.
+        """
+        producer = producer or Producer()
+        sent = frame
         with self._cond:
-            if frame.t <= self._last_t:
-                error = FrameFormatError(
-                    where, f"t={frame.t} does not increase (previous t={self._last_t})"
-                )
+            try:
+                t = self._clocks.map(producer.key, frame.t, where)
+            except FrameFormatError as error:
                 self._count_error(str(error), locked=True)
-                raise error
-            self._last_t = frame.t
+                raise
+            if t != frame.t or producer.prefix is not None:
+                bodies = frame.bodies
+                if producer.prefix is not None:
+                    bodies = tuple(
+                        dataclasses.replace(b, id=f"{producer.prefix}/{b.id}") for b in bodies
+                    )
+                frame = Frame(t, bodies)
             self._last_submit = self._clock()
             if len(self._queue) >= self.maxsize:
                 self._queue.popleft()
@@ -153,6 +201,12 @@ class IngestSource:
             self._queue.append(frame)
             self._accepted += 1
             self._cond.notify()
+        return sent
+
+    def forget_producer(self, producer: Producer) -> None:
+        """Drops a producer's time base (its connection closed): a new one starts afresh."""
+        with self._cond:
+            self._clocks.forget(producer.key)
 
     def _count_error(self, message: str, locked: bool = False) -> None:
         if locked:
@@ -216,5 +270,7 @@ class IngestSource:
                     "queued": len(self._queue),
                     "maxsize": self.maxsize,
                     "accepted": self._accepted,
+                    "producers": self._clocks.count,
+                    "clamped": self._clocks.clamped,
                 },
             )

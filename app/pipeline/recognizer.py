@@ -143,6 +143,7 @@ class Recognizer:
         events: list[Event] = []
         seen = {body.id for body in frame.bodies}
         self._expire(t, seen, events)
+        self._bound_tracks(t, seen, events)
         if self._operator is not None:
             transition = transitions.get(self._operator)
             if transition is not None:
@@ -287,10 +288,62 @@ class Recognizer:
                         {"type": "operator_changed", "t": t, "body_id": None, "previous": track.id}
                     )
 
+    def source_stalled(self, reason: str = "source_stalled") -> list[Event]:
+        """The dead-man rule: the source went silent, so no gesture may outlive it.
+
+        Called by the live loop (which owns the wall clock) when no frame came for
+        ``source.stall_timeout_s``. The operator's gesture ends and tracking is lost, both with
+        ``reason``; every track is dropped, so the next frame starts afresh (a new hold is
+        needed before anyone steers again). Idempotent: a second call emits nothing.
+        """
+        t = self._t
+        events: list[Event] = []
+        operator = self._tracks.get(self._operator) if self._operator else None
+        if operator is not None:
+            ended = operator.detector.end(reason)
+            if ended is not None:
+                events.append(_pointing_event(ended, operator.id, t if t is not None else 0.0))
+            if not operator.lost_reported:
+                events.append(
+                    {"type": "tracking_lost", "t": t, "body_id": operator.id, "reason": reason}
+                )
+        if self._operator is not None:
+            events.append(
+                {"type": "operator_changed", "t": t, "body_id": None, "previous": self._operator}
+            )
+        self._tracks.clear()
+        self._operator = None
+        return events
+
+    @property
+    def track_count(self) -> int:
+        return len(self._tracks)
+
+    def _bound_tracks(self, t: float, seen: set[str], events: list[Event]) -> None:
+        """Keeps at most ``source.max_tracks`` tracks: a stream of ever-new body ids (a broken
+        producer) must not grow memory. The longest unseen go first, the operator last."""
+        limit = self._config.source.max_tracks
+        excess = len(self._tracks) - limit
+        if excess <= 0:
+            return
+        order = sorted(
+            self._tracks.values(),
+            key=lambda tr: (tr.id == self._operator, tr.id in seen, tr.last_seen_t),
+        )
+        for track in order[:excess]:
+            del self._tracks[track.id]
+            if track.id == self._operator:
+                self._operator = None
+                events.append(
+                    {"type": "operator_changed", "t": t, "body_id": None, "previous": track.id}
+                )
+
     def _elect(self, t: float, frame: Frame, events: list[Event]) -> None:
         """Without an operator, the first body in the frame with a live valid gesture takes over."""
         for body in frame.bodies:
-            track = self._tracks[body.id]
+            track = self._tracks.get(body.id)
+            if track is None:  # dropped by the track bound
+                continue
             gesture = track.detector.gesture
             if gesture is None or track.rejected is not None:
                 continue
