@@ -3,10 +3,18 @@
 The loop thread writes every frame it processes through issue 3's durable
 :class:`~app.device.recorder.FrameRecorder` (one flushed JSONL line per frame), so a recording
 replays exactly what the recognizer saw, whatever the source.
+
+A write that fails (a full disk, a file-size limit, a vanished directory) ends the recording at
+once and cleanly: the file is closed as far as the system lets it, keeps every complete line
+written before (a cut-off last line is skipped on replay), the status says ``recording_failed``
+with the reason, and a ``recording_failed`` event goes on the bus. The pipeline goes on, and the
+next start works as usual.
 """
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import re
 import threading
 import time
@@ -15,6 +23,8 @@ from typing import Any
 
 from app.device.recorder import FrameRecorder
 from app.pipeline.skeleton import Frame
+
+log = logging.getLogger("pointbot.recording")
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,80}$")
 
@@ -28,6 +38,8 @@ class RecordingManager:
         self._lock = threading.Lock()
         self._recorder: _Recorder | None = None
         self.skipped = 0
+        self.failure: dict[str, Any] | None = None
+        """The last recording's failure (path, frames kept, error), until the next start."""
         runtime.recorder = self
 
     def start(self, name: str | None = None) -> dict[str, Any]:
@@ -44,8 +56,12 @@ class RecordingManager:
             raise ValueError(f"name: {path.name} exists already")
         with self._lock:
             self._close_locked()
-            self._recorder = _Recorder(path)
+            try:
+                self._recorder = _Recorder(path)
+            except OSError as error:
+                raise ValueError(f"name: cannot create {path.name}: {error}") from None
             self.skipped = 0
+            self.failure = None
         return self.status()
 
     def write(self, frame: Frame) -> None:
@@ -57,8 +73,28 @@ class RecordingManager:
             if recorder.frames and frame.t <= recorder.last_t:
                 self.skipped += 1  # the stream restarted (a looping replay): keep the file valid
                 return
-            recorder.write(frame)
-            recorder.last_t = frame.t
+            try:
+                recorder.write(frame)
+            except Exception as error:  # the disk is full or gone: end it, keep what is there
+                failure = self._fail_locked(recorder, error)
+            else:
+                recorder.last_t = frame.t
+                return
+        log.warning("recording %s failed: %s", failure["path"], failure["message"])
+        self.runtime.input_errors.count("recording", failure["message"])
+        self.runtime.bus.publish({"type": "recording_failed", "t": frame.t, **failure})
+
+    def _fail_locked(self, recorder: _Recorder, error: Exception) -> dict[str, Any]:
+        self._recorder = None
+        with contextlib.suppress(Exception):  # flushing what is left fails the same way
+            recorder.close()
+        recorder.abandon()
+        self.failure = {
+            "path": str(recorder.path),
+            "frames": recorder.frames,
+            "message": f"{type(error).__name__}: {error}",
+        }
+        return self.failure
 
     def stop(self) -> dict[str, Any]:
         with self._lock:
@@ -83,16 +119,45 @@ class RecordingManager:
     def _status_locked(self) -> dict[str, Any]:
         recorder = self._recorder
         if recorder is None:
+            if self.failure is not None:
+                return {
+                    "recording": False,
+                    "path": self.failure["path"],
+                    "frames": self.failure["frames"],
+                    "error": "recording_failed",
+                    "message": self.failure["message"],
+                }
             return {"recording": False, "path": None, "frames": 0}
         return {"recording": True, "path": str(recorder.path), "frames": recorder.frames}
 
     def _close_locked(self) -> None:
-        if self._recorder is not None:
-            self._recorder.close()
-            self._recorder = None
+        recorder, self._recorder = self._recorder, None
+        if recorder is None:
+            return
+        try:
+            recorder.close()
+        except Exception as error:  # stop and shutdown must work even on a full disk
+            recorder.abandon()
+            self.failure = {
+                "path": str(recorder.path),
+                "frames": recorder.frames,
+                "message": f"{type(error).__name__}: {error}",
+            }
+            log.warning("recording %s: closing failed: %s", recorder.path, error)
 
 
 class _Recorder(FrameRecorder):
     """The durable recorder, remembering the last written t (to skip a restarted stream)."""
 
     last_t: float = float("-inf")
+
+    def abandon(self) -> None:
+        """Closes the file descriptor without flushing (what is buffered cannot be written)."""
+        handle, self._file = self._file, None
+        if handle is not None:
+            with contextlib.suppress(Exception):
+                handle.close()
+            raw = getattr(getattr(handle, "buffer", None), "raw", None)
+            with contextlib.suppress(Exception):
+                if raw is not None:
+                    raw.close()

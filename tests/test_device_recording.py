@@ -18,7 +18,8 @@ from app.device.replay import ReplaySource
 from app.device.source import EndOfStream, iter_frames
 from app.device.synthetic import SensorNoise
 from app.device.synthetic.scenarios import make_scenario, write_scenario
-from app.frame_format import FrameFormatError, read_frames
+from app.device.synthetic.live import LiveSyntheticSource
+from app.frame_format import FrameFormatError, parse_frame_line, read_frames
 from app.pipeline.skeleton import Frame
 
 REPO = Path(__file__).resolve().parents[1]
@@ -115,6 +116,13 @@ with FrameRecorder(sys.argv[1]) as rec:
 
 
 def test_a_killed_recorder_loses_at_most_the_last_frame(tmp_path: Path) -> None:
+    """SIGKILL at a random moment of the writing: every complete line replays, nothing else.
+
+    The kill may land anywhere in a write, and the kernel may have written any prefix of the
+    line by then, *including all of it but the newline*: that last line is then whole JSON, and
+    the reader rightly keeps it. (The test used to count newlines only and failed when the kill
+    fell exactly there.) What is on disk decides, so the verdict is the same wherever it lands.
+    """
     path = tmp_path / "killed.jsonl"
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     child = subprocess.Popen([sys.executable, "-c", RECORD_FOREVER, str(path)], env=env)
@@ -131,11 +139,41 @@ def test_a_killed_recorder_loses_at_most_the_last_frame(tmp_path: Path) -> None:
         child.wait()
     data = path.read_bytes()
     complete = data.count(b"\n") - 1  # minus the header
+    tail = data[data.rfind(b"\n") + 1 :]
     warnings: list[str] = []
     frames = list(read_frames(path, on_warning=warnings.append))
-    assert len(frames) == complete > 300
-    assert len(warnings) <= 1
+    tail_is_a_frame = bool(tail) and _parses(tail)
+    assert len(frames) == complete + tail_is_a_frame
+    assert complete > 300
+    assert len(warnings) == (1 if tail and not tail_is_a_frame else 0)
     assert all(b.t > a.t for a, b in itertools.pairwise(frames))
+    # What was read is exactly what the (seeded, deterministic) source produced.
+    source = LiveSyntheticSource(realtime=False, noise=True)
+    source.trigger_gesture()
+    expected = [source.read() for _ in frames]
+    assert_same_frames(frames, [f for f in expected if f is not None])
+
+
+def test_a_whole_last_line_without_its_newline_is_kept(tmp_path: Path) -> None:
+    """The case the kill test hits rarely, made certain: cut exactly before the last newline."""
+    path = tmp_path / "cut.jsonl"
+    write_scenario(make_scenario("pointing", headings=(45.0,)), path)
+    full = list(read_frames(path))
+    path.write_bytes(path.read_bytes()[:-1])
+    warnings: list[str] = []
+    assert_same_frames(list(read_frames(path, on_warning=warnings.append)), full)
+    assert warnings == []
+    path.write_bytes(path.read_bytes()[:-1])  # one byte more: now it is cut off
+    assert len(list(read_frames(path, on_warning=warnings.append))) == len(full) - 1
+    assert len(warnings) == 1
+
+
+def _parses(line: bytes) -> bool:
+    try:
+        parse_frame_line(line)
+    except FrameFormatError:
+        return False
+    return True
 
 
 def test_replay_paces_at_recorded_speed(tmp_path: Path) -> None:
