@@ -18,7 +18,6 @@ from __future__ import annotations
 import contextlib
 import gc
 import logging
-import socket
 import threading
 import time
 from dataclasses import dataclass, field
@@ -32,6 +31,7 @@ from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.demo_source import DemoSource, demo_restart_hook
 from app.device.source import FrameSource, open_source
+from app.http_server import listening_socket, uvicorn_config
 from app.runtime import Runtime
 from app.sim_link import SimulationLink
 
@@ -172,13 +172,7 @@ def start_server(
     api, runtime = build_app(
         config, source, robot=robot, file=file, realtime=realtime, recordings_dir=recordings_dir
     )
-    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    try:
-        sock.bind((host, port))
-    except OSError:
-        sock.close()
-        raise
+    sock = listening_socket(host, port)
     bound_port = sock.getsockname()[1]
     running = RunningServer(api, runtime, host, bound_port, None)
     try:
@@ -196,15 +190,7 @@ def start_server(
         runtime.start()
         if running.scene is not None:
             running.scene.start()
-        server = uvicorn.Server(
-            uvicorn.Config(
-                api,
-                log_level="warning",
-                lifespan="off",
-                timeout_graceful_shutdown=1,
-                ws_max_size=8 * 1024 * 1024,
-            )
-        )
+        server = uvicorn.Server(uvicorn_config(api))
         running._uvicorn = server
         running._thread = threading.Thread(
             target=server.run, kwargs={"sockets": [sock]}, name="pointbot-uvicorn", daemon=True
