@@ -30,7 +30,6 @@ from typing import Any
 import numpy as np
 
 from app.device import json_limits
-
 from app.joint_sets import (
     JOINT_SETS,
     NATIVE_UNITS,

@@ -17,8 +17,8 @@ from app.device.recorder import FrameRecorder
 from app.device.replay import ReplaySource
 from app.device.source import EndOfStream, iter_frames
 from app.device.synthetic import SensorNoise
-from app.device.synthetic.scenarios import make_scenario, write_scenario
 from app.device.synthetic.live import LiveSyntheticSource
+from app.device.synthetic.scenarios import make_scenario, write_scenario
 from app.frame_format import FrameFormatError, parse_frame_line, read_frames
 from app.pipeline.skeleton import Frame
 
