@@ -25,7 +25,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from app.frame_format import FrameFormatError
+from app.device.frame_format import FrameFormatError
 
 #: |t| beyond this many seconds (about 317 years) is not a timestamp.
 MAX_ABS_T = 1e10
