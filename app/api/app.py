@@ -16,6 +16,7 @@ from fastapi.staticfiles import StaticFiles
 from fastapi_offline import FastAPIOffline
 
 from app.api import config, events, frames, recordings, robot, status
+from app.api.ingest_parsing import ParseWorker
 from app.live.runtime import Runtime
 
 STATIC_DIR = Path(__file__).resolve().parent.parent.parent / "static"
@@ -39,6 +40,7 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
     api.state.scene_stats = None
     api.state.ws_closers = set()
     api.state.ws_ingest = set()
+    api.state.parse_worker = ParseWorker()
     for module in (status, events, config, frames, robot, recordings):
         api.include_router(module.router)
     _landing_page(api, static_dir)

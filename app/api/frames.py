@@ -11,28 +11,23 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import itertools
 import json
 from typing import Any, Literal
 
-from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
+from starlette.requests import HTTPConnection
 
 from app.api.deps import RuntimeDep, read_limited, reject
 from app.api.events import WS_QUEUE
+from app.api.ingest_parsing import MAX_BODY_BYTES, Busy, ParseWorker, parse_and_ingest
 from app.api.models import IngestOut
-from app.device.frame_format import (
-    MAX_LINE_BYTES,
-    FrameFormatError,
-    Header,
-    decode_json,
-    is_header,
-    parse_header,
-)
-from app.live.ingest import IngestError, submit_obj, supports_ingest
+from app.device.frame_format import FrameFormatError
+from app.device.ingest import Producer
+from app.live.ingest import supports_ingest
 from app.live.runtime import Runtime
 
-#: The largest request body ``POST /api/frames`` accepts (a batch of frames as a JSON array or
-#: JSON Lines); one frame is at most ``MAX_LINE_BYTES``.
-MAX_BODY_BYTES = 4 * 1024 * 1024
+__all__ = ["MAX_BODY_BYTES", "router"]
 
 router = APIRouter(tags=["ingest"])
 
@@ -58,36 +53,50 @@ router = APIRouter(tags=["ingest"])
         }
     },
 )
-async def post_frames(request: Request, runtime: RuntimeDep) -> IngestOut:
+async def post_frames(
+    request: Request,
+    runtime: RuntimeDep,
+    producer: str | None = Query(
+        None,
+        description="This producer's name: its own time base, and its body ids become "
+        "`NAME/ID` (also the `X-Pointbot-Producer` header). Unnamed posts share one time base.",
+    ),
+) -> IngestOut:
     """Feeds frames to the ingest source; any bad frame makes it a 422.
 
     Each frame is judged on its own: the good ones of a batch are queued even when others
     are refused; the 422's detail says how many of each, and what and where for each bad
-    one (the first ten).
+    one (the first ten). Parsing runs off the event loop; 503 ``busy`` when too many bodies
+    wait for it.
     """
-    if not supports_ingest(runtime.source):
-        raise HTTPException(
-            409,
-            detail={
-                "error": "not_ingest",
-                "message": f"the source is {runtime.source_name!r}; "
-                "start with --source ingest to post frames",
-            },
-        )
-    body = await read_limited(request, MAX_BODY_BYTES, runtime)
+    _require_ingest(runtime)
+    name = producer or request.headers.get("x-pointbot-producer")
     try:
-        items = _frame_items(body, request.headers.get("content-type", ""))
+        who = Producer.named(name) if name else Producer()
     except FrameFormatError as error:
-        raise reject(runtime, 422, "frame_format", str(error), where=error.where) from None
-    outcome = _ingest(runtime, items)
-    if outcome["rejected"]:
+        raise reject(runtime, 422, "producer", str(error), where="producer") from None
+    body = await read_limited(request, MAX_BODY_BYTES, runtime)
+    content_type = request.headers.get("content-type", "")
+    try:
+        outcome = await _worker(request).run(
+            lambda: parse_and_ingest(runtime, body, content_type, who)
+        )
+    except Busy as error:
+        raise reject(runtime, 503, "busy", str(error)) from None
+    if "status" in outcome:
+        status = outcome.pop("status")
+        raise HTTPException(status, detail=outcome)
+    if outcome.get("rejected") or "error" in outcome:
         raise HTTPException(422, detail=outcome)
     return IngestOut(accepted=outcome["accepted"], t=outcome["t"])
 
 
 @router.websocket("/ws/frames")
 async def ws_frames(
-    socket: WebSocket, runtime: RuntimeDep, ack: Literal["all", "errors", "none"] = "all"
+    socket: WebSocket,
+    runtime: RuntimeDep,
+    ack: Literal["all", "errors", "none"] = "all",
+    producer: str | None = None,
 ) -> None:
     """Each text message is a frame (or JSON Lines); each gets a JSON reply.
 
@@ -97,6 +106,10 @@ async def ws_frames(
     unread replies hold up its close handshake. Replies go through a bounded queue, so such
     a producer is never slowed down; replies beyond it are dropped and counted
     (``ws_replies_dropped`` in /api/health).
+
+    Each connection is a producer with its own time base (its ``t`` must increase among its
+    own frames); ``?producer=NAME`` also prefixes its body ids (``NAME/ID``) so that several
+    trackers' bodies stay apart.
     """
     await socket.accept()
     if not supports_ingest(runtime.source):
@@ -107,9 +120,17 @@ async def ws_frames(
         )
         await socket.close(1008)
         return
+    try:
+        who = Producer.named(producer) if producer else Producer(key=f"~ws-{next(_WS_IDS)}")
+    except FrameFormatError as error:
+        runtime.input_errors.count("producer", str(error))
+        await socket.send_text(json.dumps({"error": "producer", "message": str(error)}))
+        await socket.close(1008)
+        return
     entry = (asyncio.get_running_loop(), socket)
     socket.app.state.ws_ingest.add(entry)
     replies: asyncio.Queue[str] = asyncio.Queue(WS_QUEUE)
+    worker = _worker(socket)
 
     async def write() -> None:
         with contextlib.suppress(Exception):  # the socket closed: nothing left to tell
@@ -123,11 +144,16 @@ async def ws_frames(
             if message.get("type") == "websocket.disconnect":
                 break
             data = message.get("text")
-            if data is None and message.get("bytes") is not None:
-                data = message["bytes"].decode("utf-8", "replace")
-            if data is None:
+            raw = (
+                data.encode("utf-8", "surrogatepass") if data is not None else message.get("bytes")
+            )
+            if raw is None:
                 continue
-            outcome = _ingest_message(runtime, data)
+            try:
+                outcome = await worker.run(lambda raw=raw: _ingest_message(runtime, raw, who))
+            except Busy as error:
+                runtime.input_errors.count("busy", str(error))
+                outcome = {"error": "busy", "message": str(error)}
             if ack == "none" or (ack == "errors" and "error" not in outcome):
                 continue
             try:
@@ -139,93 +165,34 @@ async def ws_frames(
     finally:
         writer.cancel()
         socket.app.state.ws_ingest.discard(entry)
+        forget = getattr(runtime.source, "forget_producer", None)
+        if callable(forget) and producer is None:
+            forget(who)  # (a named producer keeps its clock until it idles out)
 
 
-Item = tuple[str, Any]
-"""(where, decoded object), or (where, FrameFormatError) for a line that did not decode."""
+_WS_IDS = itertools.count(1)
 
 
-def _frame_items(body: bytes, content_type: str) -> list[Item]:
-    """One frame object, a JSON array of them, or JSON Lines (each line judged on its own).
-
-    Raises FrameFormatError only when the body as a whole cannot be read (empty, or a JSON
-    document that does not parse).
-    """
-    text = body.strip()
-    if not text:
-        raise FrameFormatError("body", "empty body: send a frame object, an array or JSON Lines")
-    ndjson = "ndjson" in content_type or "jsonl" in content_type
-    if not ndjson and text[:1] in (b"{", b"["):
-        obj = decode_json(text, "body") if len(text) <= MAX_LINE_BYTES else None
-        if obj is None:  # a large batch: the per-line limit does not apply to the whole array
-            try:
-                obj = json.loads(text)
-            except (json.JSONDecodeError, UnicodeDecodeError) as error:
-                raise FrameFormatError("body", f"malformed JSON: {error}") from None
-        if isinstance(obj, list):
-            return [(f"frames[{i}]", item) for i, item in enumerate(obj)]
-        return [("frame", obj)]
-    items: list[Item] = []
-    for i, line in enumerate(text.split(b"\n"), 1):
-        if line.strip():
-            try:
-                items.append((f"line {i}", decode_json(line, f"line {i}")))
-            except FrameFormatError as error:
-                items.append((f"line {i}", error))
-    return items
-
-
-#: At most this many error messages are returned for one batch (all are counted).
-MAX_REPORTED_ERRORS = 10
-
-
-def _ingest(runtime: Runtime, items: list[Item]) -> dict[str, Any]:
-    """Submits every frame on its own: good ones are queued, bad ones counted and reported.
-
-    A first item that is a header (``{"format": "pointbot-frames", ...}``) applies to the rest,
-    as in a file.
-    """
-    header = Header()
-    accepted = rejected = 0
-    last_t = None
-    errors: list[FrameFormatError] = []
-    for n, (where, obj) in enumerate(items):
-        try:
-            if isinstance(obj, FrameFormatError):
-                raise obj
-            if n == 0 and is_header(obj):
-                header = parse_header(obj, where)
-                continue
-            last_t = submit_obj(runtime.source, obj, where, header)
-            accepted += 1
-        except IngestError as error:
-            rejected += 1
-            runtime.input_errors.count("frame_format", str(error))
-            if len(errors) < MAX_REPORTED_ERRORS:
-                errors.append(error)
-    outcome: dict[str, Any] = {"accepted": accepted, "rejected": rejected, "t": last_t}
-    if errors:
-        outcome.update(
-            error="frame_format",
-            message=str(errors[0]),
-            where=errors[0].where,
-            errors=[str(e) for e in errors],
+def _require_ingest(runtime: Runtime) -> None:
+    if not supports_ingest(runtime.source):
+        raise HTTPException(
+            409,
+            detail={
+                "error": "not_ingest",
+                "message": f"the source is {runtime.source_name!r}; "
+                "start with --source ingest to post frames",
+            },
         )
-    return outcome
 
 
-def _ingest_message(runtime: Runtime, data: str) -> dict[str, Any]:
+def _worker(connection: HTTPConnection) -> ParseWorker:
+    return connection.app.state.parse_worker
+
+
+def _ingest_message(runtime: Runtime, data: bytes, producer: Producer) -> dict[str, Any]:
     """One WebSocket ingest message -> its reply (errors counted like REST ones)."""
-    if len(data) > MAX_BODY_BYTES:
-        message = f"message: {len(data)} bytes, over the limit of {MAX_BODY_BYTES}"
-        runtime.input_errors.count("too_large", message)
-        return {"error": "too_large", "message": message}
-    try:
-        items = _frame_items(data.encode("utf-8"), "")
-    except FrameFormatError as error:
-        runtime.input_errors.count("frame_format", str(error))
-        return {"error": "frame_format", "message": str(error), "where": error.where}
-    outcome = _ingest(runtime, items)
-    if not outcome["rejected"]:
+    outcome = parse_and_ingest(runtime, data, "", producer)
+    outcome.pop("status", None)
+    if "error" not in outcome:
         return {"accepted": outcome["accepted"], "t": outcome["t"]}
     return outcome

@@ -18,11 +18,22 @@ def supports_ingest(source: Any) -> bool:
     return callable(getattr(source, "submit_obj", None))
 
 
-def submit_obj(source: Any, obj: Any, where: str = "frame", header: Header | None = None) -> float:
-    """Validates and queues one decoded frame object; returns its ``t``."""
-    frame = (
-        source.submit_obj(obj, where, header)
-        if header is not None
-        else source.submit_obj(obj, where)
-    )
+def submit_obj(
+    source: Any,
+    obj: Any,
+    where: str = "frame",
+    header: Header | None = None,
+    producer: Any = None,
+) -> float:
+    """Validates and queues one decoded frame object; returns its ``t`` (the producer's own).
+
+    ``producer`` (an :class:`~app.device.ingest.Producer`) selects the time base and body-id
+    prefix; sources without producers are called as before.
+    """
+    if producer is not None:
+        frame = source.submit_obj(obj, where, header, producer)
+    elif header is not None:
+        frame = source.submit_obj(obj, where, header)
+    else:
+        frame = source.submit_obj(obj, where)
     return float(frame.t)
