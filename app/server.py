@@ -20,6 +20,7 @@ import gc
 import logging
 import threading
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,7 @@ from typing import Any
 import uvicorn
 from fastapi import FastAPI
 
+from app.access import AccessPolicy, generate_token, is_loopback
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.device.source import FrameSource, open_source
@@ -35,6 +37,7 @@ from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
 from app.live.runtime import Runtime
+from app.viser_guard import guard_viser, viser_host
 
 log = logging.getLogger("pointbot.server")
 
@@ -76,8 +79,11 @@ def build_app(
     file: str | Path | None = None,
     realtime: bool = True,
     recordings_dir: str | Path = "recordings",
+    policy: AccessPolicy | None = None,
 ) -> tuple[FastAPI, Runtime]:
-    """The FastAPI app and its (not yet started) runtime, for a source object or name."""
+    """The FastAPI app and its (not yet started) runtime, for a source object or name.
+
+    ``policy`` says who may call the API (default: loopback Host names, no token)."""
     config = config or PointbotConfig()
     link = SimulationLink(config) if robot else None
     if isinstance(source, str):
@@ -93,7 +99,7 @@ def build_app(
         runtime.on_config(lambda new, _origin: demo.control("config", new))
         if demo.sim is not None:
             runtime.add_frame_hook(demo_restart_hook(runtime, demo))
-    return create_api(runtime), runtime
+    return create_api(runtime, policy=policy), runtime
 
 
 @dataclass
@@ -107,6 +113,9 @@ class RunningServer:
     viser_port: int | None
     viser: Any = None
     scene: Any = None
+    token: str | None = None
+    """The token every API call needs (None: none needed)."""
+    viser_host: str | None = None
     _uvicorn: uvicorn.Server | None = None
     _thread: threading.Thread | None = None
     _stopped: bool = field(default=False)
@@ -119,7 +128,7 @@ class RunningServer:
     def viser_url(self) -> str | None:
         if self.viser_port is None:
             return None
-        return f"http://{_url_host(self.host)}:{self.viser_port}"
+        return f"http://{_url_host(self.viser_host or self.host)}:{self.viser_port}"
 
     @property
     def ws_url(self) -> str:
@@ -165,27 +174,50 @@ def start_server(
     robot: bool = True,
     realtime: bool = True,
     recordings_dir: str | Path = "recordings",
+    token: str | None = None,
+    allow_hosts: Iterable[str] = (),
+    allow_origins: Iterable[str] = (),
 ) -> RunningServer:
     """Starts the pipeline, uvicorn (REST, WebSockets, landing page) and viser (3D view).
 
     ``port=0`` / ``viser_port=0`` pick free ports; ``viser_port=None`` runs without the 3D view
     (API-only benchmarks). Returns once both servers accept connections. Raises OSError when
     ``port`` is taken (uvicorn does not move; viser does, and the real port is reported).
+
+    Access (:mod:`app.access`): only this server's Host names (and ``allow_hosts``) and its own
+    origin (and ``allow_origins``); with ``token``, every API and WebSocket call must present
+    it, and viser listens on loopback only. Binding a non-loopback ``host`` without a token
+    generates one (``RunningServer.token``; ``pointbot serve`` prints it).
     """
+    if token is None and not is_loopback(host):
+        token = generate_token()
+    policy = AccessPolicy.for_server(
+        host, token=token, allow_hosts=allow_hosts, allow_origins=allow_origins
+    )
     api, runtime = build_app(
-        config, source, robot=robot, file=file, realtime=realtime, recordings_dir=recordings_dir
+        config,
+        source,
+        robot=robot,
+        file=file,
+        realtime=realtime,
+        recordings_dir=recordings_dir,
+        policy=policy,
     )
     sock = listening_socket(host, port)
     bound_port = sock.getsockname()[1]
-    running = RunningServer(api, runtime, host, bound_port, None)
+    running = RunningServer(api, runtime, host, bound_port, None, token=policy.token)
     try:
         if viser_port is not None:
             import viser
 
             from app.scene.view import SceneView
 
-            running.viser = viser.ViserServer(host=host, port=viser_port, verbose=False)
+            running.viser_host = viser_host(host, policy)
+            running.viser = viser.ViserServer(
+                host=running.viser_host, port=viser_port, verbose=False
+            )
             running.viser_port = running.viser.get_port()
+            guard_viser(running.viser, policy)
             running.scene = SceneView(running.viser, runtime)
             api.state.scene_stats = running.scene.stats
         api.state.viser_url = running.viser_url

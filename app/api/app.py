@@ -15,15 +15,22 @@ from fastapi.responses import FileResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 from fastapi_offline import FastAPIOffline
 
+from app.access import AccessPolicy
 from app.api import config, events, frames, recordings, robot, status
+from app.api.guard import AccessGuard
 from app.api.ingest_parsing import ParseWorker
 from app.live.runtime import Runtime
 
 STATIC_DIR = Path(__file__).resolve().parent.parent.parent / "static"
 
 
-def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAPI:
-    """The FastAPI app over ``runtime``; ``app.state.viser_url`` is set by the server."""
+def create_api(
+    runtime: Runtime, static_dir: Path | None = STATIC_DIR, policy: AccessPolicy | None = None
+) -> FastAPI:
+    """The FastAPI app over ``runtime``; ``app.state.viser_url`` is set by the server.
+
+    ``policy`` (default: loopback names only, no token) is enforced by :class:`AccessGuard`.
+    """
     # FastAPIOffline serves Swagger UI's assets itself: FastAPI's default loads them from a
     # CDN, which leaves /docs blank on a robot or lab network without internet access.
     api = FastAPIOffline(
@@ -41,6 +48,13 @@ def create_api(runtime: Runtime, static_dir: Path | None = STATIC_DIR) -> FastAP
     api.state.ws_closers = set()
     api.state.ws_ingest = set()
     api.state.parse_worker = ParseWorker()
+    api.state.policy = policy or AccessPolicy()
+    api.state.access_refused = {}
+    api.add_middleware(
+        AccessGuard,  # type: ignore[arg-type]
+        policy=api.state.policy,
+        refused=api.state.access_refused,
+    )
     for module in (status, events, config, frames, robot, recordings):
         api.include_router(module.router)
     _landing_page(api, static_dir)
