@@ -49,6 +49,6 @@ def field_path(loc: tuple[Any, ...]) -> str:
 def _jsonable(value: Any) -> bool:
     try:
         json.dumps(value, allow_nan=False)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, RecursionError):  # (deep input is not echoed back)
         return False
     return True

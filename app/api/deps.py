@@ -7,12 +7,12 @@ in ``/api/health``.
 
 from __future__ import annotations
 
-import json
 from typing import Annotated, Any
 
 from fastapi import Depends, HTTPException, Request
 from starlette.requests import HTTPConnection
 
+from app.device import json_limits
 from app.live.runtime import RobotLink, Runtime
 
 
@@ -41,16 +41,11 @@ def reject(runtime: Runtime, status: int, kind: str, message: str, **extra: Any)
 
 
 def strict_json(text: bytes, where: str) -> Any:
-    """JSON without NaN/Infinity (which Python's json accepts but JSON does not)."""
-
-    def no_constant(name: str) -> Any:
-        raise ValueError(f"{name} is not valid JSON (numbers must be finite)")
-
+    """JSON without NaN/Infinity (which Python's json accepts but JSON does not), nested at
+    most :data:`~app.device.json_limits.MAX_DEPTH` deep; raises ValueError saying which."""
     try:
-        return json.loads(text, parse_constant=no_constant)
-    except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise ValueError(f"{where}: malformed JSON: {error}") from None
-    except ValueError as error:
+        return json_limits.loads(text, allow_nan=False)
+    except json_limits.JsonLimitError as error:
         raise ValueError(f"{where}: {error}") from None
 
 

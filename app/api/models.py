@@ -41,6 +41,23 @@ class HealthOut(BaseModel):
     )
     scene: dict[str, Any] | None = Field(description="The viser scene's render counters.")
     viser_url: str | None
+    source_stalled: bool = Field(
+        False,
+        description="No frame came for source.stall_timeout_s: the gesture was ended and the "
+        "robot stopped (the dead-man rule). Health is degraded until frames come again.",
+    )
+    silent_s: float | None = Field(None, description="Wall seconds since the last frame.")
+    stalls: int = Field(0, description="Times the dead-man rule fired.")
+    last_stall_s: float | None = Field(
+        None, description="How long after its last frame the latest stall was acted on (s)."
+    )
+    ingest_pending: int = Field(0, description="Ingest bodies waiting for the parse worker.")
+    ingest_busy: int = Field(0, description="Ingest bodies refused (503) as the worker was full.")
+    access_refused: dict[str, int] = Field(
+        default_factory=dict,
+        description="Requests refused by the access rules, by kind (forbidden_host, "
+        "forbidden_origin, unauthorized, unsupported_media_type).",
+    )
 
 
 class GestureOut(BaseModel):
@@ -121,6 +138,10 @@ class RecordingOut(BaseModel):
     recording: bool
     path: str | None
     frames: int
+    error: Literal["recording_failed"] | None = Field(
+        None, description="The last recording ended because a write failed (a full disk)."
+    )
+    message: str | None = Field(None, description="Why it failed; the file keeps what it has.")
 
 
 class RecordingFileOut(BaseModel):

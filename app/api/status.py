@@ -28,17 +28,27 @@ def _source_status(runtime: Any) -> Any:
 
 
 @router.get("/api/health", response_model=HealthOut)
-def health(request: Request, runtime: RuntimeDep) -> HealthOut:
-    """Liveness, rates, and every counter of rejected input and loop errors."""
+async def health(request: Request, runtime: RuntimeDep) -> HealthOut:
+    """Liveness, rates, and every counter of rejected input and loop errors.
+
+    Runs on the event loop (it only reads counters): no thread hand-off, so it answers fast
+    even while the ingest worker is busy.
+    """
     state = request.app.state
     stats = runtime.stats
     source_status = _source_status(runtime)
     scene_stats = state.scene_stats() if callable(state.scene_stats) else None
-    degraded = not runtime.running or (
-        isinstance(source_status, dict)
-        and source_status.get("last_error") is not None
-        and not source_status.get("connected", True)
+    stall = runtime.watchdog.state()
+    degraded = (
+        not runtime.running
+        or stall.stalled
+        or (
+            isinstance(source_status, dict)
+            and source_status.get("last_error") is not None
+            and not source_status.get("connected", True)
+        )
     )
+    worker = getattr(state, "parse_worker", None)
     return HealthOut(
         status="degraded" if degraded else "ok",
         source=runtime.source_name,
@@ -59,6 +69,13 @@ def health(request: Request, runtime: RuntimeDep) -> HealthOut:
         ws_replies_dropped=state.ws_replies_dropped,
         scene=scene_stats,
         viser_url=state.viser_url,
+        source_stalled=stall.stalled,
+        silent_s=stall.silent_s,
+        stalls=stall.stalls,
+        last_stall_s=stall.last_stall_s,
+        ingest_pending=worker.pending if worker is not None else 0,
+        ingest_busy=worker.refused if worker is not None else 0,
+        access_refused=dict(getattr(state, "access_refused", {})),
     )
 
 

@@ -163,8 +163,8 @@ class Runtime:
             patch = dict(patch)
             preset = patch.pop("preset", None)
             base = current
-            if preset in PRESETS:
-                base = current.with_preset(preset)
+            if isinstance(preset, str) and preset in PRESETS:  # (a list is unhashable)
+                base = current.with_preset(preset)  # type: ignore[arg-type]
             elif preset is not None:
                 patch["preset"] = preset  # "custom" or invalid: let validation judge
             new = base.patched(patch)

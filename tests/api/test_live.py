@@ -27,7 +27,11 @@ def server(tmp_path_factory: pytest.TempPathFactory):
 
 @pytest.fixture(scope="module")
 def client(server):
-    with httpx.Client(base_url=server.api_url, timeout=WAIT_S, trust_env=False) as c:
+    # pointbot takes state-changing requests only as JSON (an HTML form cannot send them)
+    headers = {"content-type": "application/json"}
+    with httpx.Client(
+        base_url=server.api_url, timeout=WAIT_S, trust_env=False, headers=headers
+    ) as c:
         yield c
 
 
