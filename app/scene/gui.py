@@ -13,7 +13,6 @@ a slider cannot offer a value the model would refuse.
 from __future__ import annotations
 
 import logging
-import math
 import threading
 import time
 from collections.abc import Callable
@@ -26,6 +25,7 @@ from pydantic import BaseModel, ValidationError
 from app.config import PointbotConfig
 from app.device.synthetic import ACTION_KINDS
 from app.live.runtime import Runtime, Snapshot, nest
+from app.scene.markdown_text import event_line, md_text
 from app.validation import validation_message
 
 log = logging.getLogger("pointbot.scene")
@@ -310,7 +310,7 @@ class PointbotGui:
         rt = self.runtime
         rec = snapshot.recognizer
         gesture = rec.gesture
-        operator = rec.operator_id or "none"
+        operator = md_text(rec.operator_id) if rec.operator_id else "none"
         if gesture is not None:
             state = (
                 f"pointing {gesture['arm']} · **{gesture['compass']}** "
@@ -320,7 +320,7 @@ class PointbotGui:
             op = next((b for b in rec.bodies if b.is_operator), None)
             holding = next((b for b in rec.bodies if b.phase == "holding"), None)
             if holding is not None:
-                state = f"{holding.id} holding {holding.hold_progress:.0%}"
+                state = f"{md_text(holding.id)} holding {holding.hold_progress:.0%}"
             else:
                 state = op.phase if op is not None else "idle"
         people = len([b for b in rec.bodies if not b.stale])
@@ -360,12 +360,12 @@ class PointbotGui:
 
         if rt.bus.last_id != self._log_id:
             self._log_id = rt.bus.last_id
-            lines = [_event_line(e) for e in reversed(rt.bus.latest(10))]
+            lines = [event_line(e) for e in reversed(rt.bus.latest(10))]
             self.log.content = "  \n".join(lines) if lines else "no events yet"
 
         status = rt.recordings.status()
         rec_text = (
-            f"recording {status['path']} · {status['frames']} frames"
+            f"recording {md_text(status['path'])} · {status['frames']} frames"
             if status["recording"]
             else "not recording"
         )
@@ -376,25 +376,9 @@ class PointbotGui:
         info = f"**{rt.source_name}** · {getattr(source_status, 'frame_rate_hz', 0):.0f} Hz"
         if detail:
             shown = ", ".join(
-                f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
+                f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {md_text(v)}"
                 for k, v in list(detail.items())[:4]
             )
             info += f"  \n{shown}"
         if info != self.source_info.content:
             self.source_info.content = info
-
-
-def _event_line(event: dict[str, Any]) -> str:
-    kind = event.get("type", "?")
-    t = event.get("t")
-    when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
-    extra = ""
-    if kind.startswith("pointing_") and "heading_deg" in event:
-        extra = f" {event.get('body_id')} {event['compass']} {event['heading_deg']:.0f}°"
-        if kind == "pointing_ended":
-            extra += f" ({event.get('reason')})"
-    elif kind == "operator_changed":
-        extra = f" → {event.get('body_id')}"
-    elif kind == "config_changed":
-        extra = f" ({event.get('origin')})"
-    return f"`#{event['id']} {when}` {kind}{extra}"

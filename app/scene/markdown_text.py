@@ -1,0 +1,40 @@
+"""Text from outside (body ids, file names, reasons) made safe for viser's markdown panels.
+
+A body id is whatever a producer sent, up to 64 characters: ``<img src=x onerror=...>`` or
+``**[click](http://...)**`` must show as those characters, not become HTML or a link in the
+operator's browser. :func:`md_text` turns HTML's special characters into entities and puts a
+backslash before every markdown punctuation character.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Any
+
+_HTML = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;"}
+_MARKDOWN = re.compile(r"([\\`*_{}\[\]()#+\-.!|~])")
+
+
+def md_text(value: object) -> str:
+    """``value`` as literal text inside markdown (one line: newlines become spaces)."""
+    text = str(value).replace("\r", " ").replace("\n", " ")
+    text = _MARKDOWN.sub(r"\\\1", text)
+    return "".join(_HTML.get(c, c) for c in text)
+
+
+def event_line(event: dict[str, Any]) -> str:
+    """One line of the GUI's event log, with every outside value escaped."""
+    kind = event.get("type", "?")
+    t = event.get("t")
+    when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
+    extra = ""
+    if kind.startswith("pointing_") and "heading_deg" in event:
+        extra = f" {md_text(event.get('body_id'))} {event['compass']} {event['heading_deg']:.0f}°"
+        if kind == "pointing_ended":
+            extra += f" ({md_text(event.get('reason'))})"
+    elif kind == "operator_changed":
+        extra = f" → {md_text(event.get('body_id'))}"
+    elif kind == "config_changed":
+        extra = f" ({md_text(event.get('origin'))})"
+    return f"`#{event['id']} {when}` {kind}{extra}"
