@@ -6,8 +6,12 @@ const MAX_EVENTS = 200;
 const $ = (id) => document.getElementById(id);
 let lastId = 0;
 
+// With a token in force the page is opened as /?token=...: every call passes it on.
+const TOKEN = new URLSearchParams(location.search).get("token");
+const withToken = (url) => TOKEN ? `${url}${url.includes("?") ? "&" : "?"}token=${encodeURIComponent(TOKEN)}` : url;
+
 async function getJSON(path) {
-  const response = await fetch(path);
+  const response = await fetch(path, TOKEN ? { headers: { Authorization: `Bearer ${TOKEN}` } } : {});
   if (!response.ok) throw new Error(`${path}: ${response.status}`);
   return response.json();
 }
@@ -36,7 +40,7 @@ function addEvent(event) {
 
 function connect() {
   const scheme = location.protocol === "https:" ? "wss" : "ws";
-  const socket = new WebSocket(`${scheme}://${location.host}/ws/events?since=${lastId}`);
+  const socket = new WebSocket(withToken(`${scheme}://${location.host}/ws/events?since=${lastId}`));
   socket.onopen = () => { $("ws-state").textContent = "live"; $("ws-state").className = "badge live"; };
   socket.onmessage = (message) => addEvent(JSON.parse(message.data));
   socket.onclose = () => {

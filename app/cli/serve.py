@@ -49,6 +49,24 @@ def serve(
     recordings: Annotated[
         Path, typer.Option("--recordings", help="Directory for recordings started in the app.")
     ] = Path("recordings"),
+    token: Annotated[
+        str | None,
+        typer.Option(
+            "--token",
+            envvar="POINTBOT_TOKEN",
+            help="Every API and WebSocket call must present it (Authorization: Bearer, or "
+            "?token=); the 3D view then listens on 127.0.0.1 only. Generated and printed when "
+            "--host is not a loopback address.",
+        ),
+    ] = None,
+    allow_hosts: Annotated[
+        list[str] | None,
+        typer.Option("--allow-host", help="A further Host name the API answers to ('*': any)."),
+    ] = None,
+    allow_origins: Annotated[
+        list[str] | None,
+        typer.Option("--allow-origin", help="A web origin (http://host:port) allowed to call."),
+    ] = None,
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
     from app.server import SERVE_SOURCES, start_server
@@ -71,6 +89,9 @@ def serve(
             viser_port=viser_port,
             file=scenario if source == "scenario" else file,
             recordings_dir=recordings,
+            token=token,
+            allow_hosts=allow_hosts or (),
+            allow_origins=allow_origins or (),
         )
     except OSError as error:
         console.print(f"[red]error:[/red] cannot serve on {host}:{port}: {error}")
@@ -91,6 +112,9 @@ def serve(
     )
     print(f"pointbot {source}: 3D view (viser)       {server.viser_url}{moved}", flush=True)
     print(f"pointbot {source}: API docs              {server.api_url}/docs", flush=True)
+    if server.token is not None:
+        print(f"pointbot {source}: token                 {server.token}", flush=True)
+        print(f"pointbot {source}: landing page          {server.api_url}/?token={server.token}")
     print("Ctrl-C stops.", flush=True)
     try:
         while not stop.wait(0.5):
