@@ -19,7 +19,10 @@ BENCHMARKS: dict[str, str] = {
     "scene": "app.bench.scene:bench_scene",
     "memory": "app.bench.memory:bench_memory",
     "sim": "app.bench.sim:bench_sim",
+    "soak": "app.bench.soak:bench_soak",
 }
+#: Benchmarks left out of a plain ``pointbot bench`` (they run for minutes): ask with --only.
+ON_REQUEST = frozenset({"soak"})
 
 
 def load(key: str) -> Callable[[], dict[str, Any]]:

@@ -10,7 +10,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from app.bench import BENCHMARKS, load
+from app.bench import BENCHMARKS, ON_REQUEST, load
 
 
 def register(app: typer.Typer) -> None:
@@ -23,9 +23,12 @@ def bench(
         list[str] | None,
         typer.Option("--only", help=f"Run only these benchmarks: {', '.join(BENCHMARKS)}."),
     ] = None,
+    minutes: Annotated[
+        float, typer.Option("--minutes", min=0.1, help="How long the soak benchmark runs.")
+    ] = 1.0,
 ) -> None:
     """Runs the benchmarks on this machine, one after another, on one core each."""
-    keys = only or list(BENCHMARKS)
+    keys = only or [k for k in BENCHMARKS if k not in ON_REQUEST]
     unknown = [k for k in keys if k not in BENCHMARKS]
     if unknown:
         raise typer.BadParameter(
@@ -35,7 +38,8 @@ def bench(
     results: dict[str, object] = {}
     for key in keys:
         with err.status(f"benchmark {key}…"):
-            results[key] = load(key)()
+            run = load(key)
+            results[key] = run(minutes=minutes) if key == "soak" else run()
     results["machine"] = {
         "python": platform.python_version(),
         "processor": platform.processor() or platform.machine(),
