@@ -49,6 +49,14 @@ def generate_token() -> str:
     return secrets.token_urlsafe(24)
 
 
+def resolve_token(host: str, token: str | None) -> str | None:
+    """The token in force: the one given, else a generated one when ``host`` is not loopback
+    (a server reachable from the network is never left open)."""
+    if token:
+        return token
+    return None if is_loopback(host) else generate_token()
+
+
 def _host_name(value: str) -> str:
     """The host part of a ``Host`` header or netloc, lower-case, without port or brackets."""
     value = value.strip().lower()

@@ -28,7 +28,7 @@ from typing import Any
 import uvicorn
 from fastapi import FastAPI
 
-from app.access import AccessPolicy, generate_token, is_loopback
+from app.access import AccessPolicy, resolve_token
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.device.source import FrameSource, open_source
@@ -189,8 +189,7 @@ def start_server(
     it, and viser listens on loopback only. Binding a non-loopback ``host`` without a token
     generates one (``RunningServer.token``; ``pointbot serve`` prints it).
     """
-    if token is None and not is_loopback(host):
-        token = generate_token()
+    token = resolve_token(host, token)
     policy = AccessPolicy.for_server(
         host, token=token, allow_hosts=allow_hosts, allow_origins=allow_origins
     )
