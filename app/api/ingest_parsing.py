@@ -74,7 +74,7 @@ def frame_items(body: bytes, content_type: str) -> list[Item]:
             return [(f"frames[{i}]", item) for i, item in enumerate(obj)]
         return [("frame", obj)]
     lines = text.count(b"\n") + 1
-    if lines > MAX_BODY_FRAMES + 1:  # (+1: a header line)
+    if lines > MAX_BODY_FRAMES + (1 if b'"format"' in text[:200] else 0):  # (+ a header line)
         raise TooLarge(
             "body", f"{lines} lines, over the limit of {MAX_BODY_FRAMES} frames per body"
         )
