@@ -182,6 +182,12 @@ async def _crowd(api_ws: str, viser_ws: str, seconds: float, tally: Tally) -> No
     await asyncio.gather(*tasks, return_exceptions=True)
 
 
+def _cpu_s(pid: int) -> float:
+    """User + system CPU seconds the process used so far."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def _rss_mb(pid: int) -> float:
     text = Path(f"/proc/{pid}/status").read_text()
     match = re.search(r"VmRSS:\s+(\d+) kB", text)
@@ -232,6 +238,7 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
         text=True,
     )
     rss: list[float] = [round(_rss_mb(server.pid), 1)]
+    cpu0, wall0 = _cpu_s(server.pid), time.monotonic()
     done = threading.Event()
 
     def sample_rss() -> None:
@@ -245,6 +252,7 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
     asyncio.run(_crowd(api_ws, viser_url.replace("http://", "ws://"), seconds, tally))
     done.set()
     rss.append(round(_rss_mb(server.pid), 1))
+    cpu_share = (_cpu_s(server.pid) - cpu0) / (time.monotonic() - wall0)
     polled = json.loads(poller.communicate(timeout=60)[0] or "{}")
     with httpx.Client(base_url=api, trust_env=False) as client:
         health = client.get("/api/health").json()
@@ -287,6 +295,9 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
         "rss_growth_mb": round(rss[-1] - rss[1], 1) if len(rss) > 2 else None,
         "viewers": {"messages": tally.viewer_messages, "errors": tally.viewer_errors},
         "server": {
+            "cpu_cores_used": round(cpu_share, 2),
+            "recognizer_ms": round(health["recognizer_ms"], 2),
+            "scene": health.get("scene"),
             "loop_errors": health["loop_errors"],
             "stalls": health.get("stalls"),
             "status": health["status"],
