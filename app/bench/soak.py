@@ -283,6 +283,7 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
         },
         "events": {
             "published": last_id,
+            "lost_per_reading_subscriber": {str(n): lost.count(n) for n in sorted(set(lost))},
             "lost_per_reading_subscriber_max": max(lost) if lost else None,
             "lost_total_reading": sum(x for x in lost if x > 0),
             "readers_without_events": sum(1 for x in lost if x < 0),
