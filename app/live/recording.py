@@ -29,7 +29,7 @@ log = logging.getLogger("pointbot.recording")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,80}$")
 
 
-class RecordingFailed(OSError):
+class RecordingWriteError(OSError):
     """A write failed and the recording was ended; ``details`` say which file, what is kept."""
 
     def __init__(self, details: dict[str, Any]) -> None:
@@ -87,7 +87,7 @@ class RecordingManager:
                 recorder.last_t = frame.t
                 return
         log.warning("recording %s failed: %s", failure["path"], failure["message"])
-        raise RecordingFailed(failure)
+        raise RecordingWriteError(failure)
 
     def _fail_locked(self, recorder: _Recorder, error: Exception) -> dict[str, Any]:
         self._recorder = None

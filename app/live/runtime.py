@@ -31,12 +31,21 @@ from app.live.bus import EventBus
 from app.live.protocols import FrameSink, RobotLink
 from app.live.recording import RecordingManager
 from app.live.stats import InputErrors, Stats
+from app.pipeline.events import (
+    ConfigChanged,
+    EventRecord,
+    RecordingFailed,
+    RobotPaused,
+    RobotResumed,
+)
 from app.pipeline.recognizer import Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
+from app.robot_sim.state import RobotState
 from app.stall_watchdog import StallWatchdog
 
 __all__ = [
     "EventBus",
+    "EventRecord",
     "FrameSink",
     "InputErrors",
     "RobotLink",
@@ -62,7 +71,7 @@ class Snapshot:
     t: float | None
     frame: Frame | None
     recognizer: RecognizerState
-    robot: dict[str, Any] | None
+    robot: RobotState | None
     config: PointbotConfig
 
 
@@ -175,9 +184,7 @@ class Runtime:
             self._config = new
             self._pending_config = new
             listeners = tuple(self._config_listeners)
-        self.bus.publish(
-            {"type": "config_changed", "t": self._snapshot.t, "origin": origin, "patch": patch}
-        )
+        self.bus.publish(ConfigChanged(t=self._snapshot.t, origin=origin, patch=patch))
         for listener in listeners:
             try:
                 listener(new, origin)
@@ -203,7 +210,7 @@ class Runtime:
         """``hook(snapshot)`` runs on the loop thread after every frame (the virtual operator)."""
         self._frame_hooks.append(hook)
 
-    def reset_robot(self) -> dict[str, Any] | None:
+    def reset_robot(self) -> RobotState | None:
         """Resets the robot now, from any thread, and returns its new state."""
         if self.robot is None:
             return None
@@ -231,9 +238,8 @@ class Runtime:
             assert self.robot is not None
             if self.robot.paused != paused:
                 self.robot.paused = paused
-                self.bus.publish(
-                    {"type": "robot_paused" if paused else "robot_resumed", "t": self._snapshot.t}
-                )
+                kind = RobotPaused if paused else RobotResumed
+                self.bus.publish(kind(t=self._snapshot.t))
 
         if self.running:
             self.call_in_loop(apply)
@@ -255,7 +261,7 @@ class Runtime:
 
     # ---- the loop ----------------------------------------------------------------------------
 
-    def process_frame(self, frame: Frame) -> list[dict[str, Any]]:
+    def process_frame(self, frame: Frame) -> list[EventRecord]:
         """One pipeline step; the loop calls it, benchmarks and tests may call it directly."""
         self._apply_pending()
         if frame.t <= self._last_t:
@@ -294,7 +300,14 @@ class Runtime:
         self.input_errors.count("recording", str(details.get("message", error)))
         with contextlib.suppress(Exception):
             sink.stop()
-        self.bus.publish({"type": "recording_failed", "t": frame.t, **details})
+        self.bus.publish(
+            RecordingFailed(
+                t=frame.t,
+                path=details.get("path"),
+                frames=int(details.get("frames", 0)),
+                message=str(details.get("message", "")),
+            )
+        )
 
     def source_stalled(self) -> list[dict[str, Any]]:
         """The dead-man rule, on the loop thread: ends the operator's gesture

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any
+
+from app.live.bus import EventRecord
+from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 
 _HTML = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;"}
 _MARKDOWN = re.compile(r"([\\`*_{}\[\]()#+\-.!|~])")
@@ -23,18 +25,18 @@ def md_text(value: object) -> str:
     return "".join(_HTML.get(c, c) for c in text)
 
 
-def event_line(event: dict[str, Any]) -> str:
-    """One line of the GUI's event log, with every outside value escaped."""
-    kind = event.get("type", "?")
-    t = event.get("t")
+def event_line(record: EventRecord) -> str:
+    """One line of the GUI's event log, every outside value escaped."""
+    event = record.event
+    t = event.t
     when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
     extra = ""
-    if kind.startswith("pointing_") and "heading_deg" in event:
-        extra = f" {md_text(event.get('body_id'))} {event['compass']} {event['heading_deg']:.0f}°"
-        if kind == "pointing_ended":
-            extra += f" ({md_text(event.get('reason'))})"
-    elif kind == "operator_changed":
-        extra = f" → {md_text(event.get('body_id'))}"
-    elif kind == "config_changed":
-        extra = f" ({md_text(event.get('origin'))})"
-    return f"`#{event['id']} {when}` {kind}{extra}"
+    if isinstance(event, PointingEvent):
+        extra = f" {md_text(event.body_id)} {event.compass} {event.heading_deg:.0f}°"
+        if isinstance(event, PointingEnded):
+            extra += f" ({md_text(event.reason)})"
+    elif isinstance(event, OperatorChanged):
+        extra = f" → {md_text(event.body_id)}"
+    elif isinstance(event, ConfigChanged):
+        extra = f" ({md_text(event.origin)})"
+    return f"`#{record.id} {when}` {event.type}{extra}"
