@@ -27,13 +27,12 @@ from typing import Any
 
 from app.config import PRESETS, PointbotConfig
 from app.device.source import EndOfStream, FrameSource
-from app.live.bus import EventBus
+from app.live.bus import EventBus, EventRecord
 from app.live.protocols import FrameSink, RobotLink
 from app.live.recording import RecordingManager
 from app.live.stats import InputErrors, Stats
 from app.pipeline.events import (
     ConfigChanged,
-    EventRecord,
     RecordingFailed,
     RobotPaused,
     RobotResumed,
