@@ -4,8 +4,8 @@ Decoding and validating a few megabytes of frames takes Python hundreds of milli
 the event loop (as it once was) it froze every other request, health included, for that long.
 :class:`ParseWorker` runs it in one worker thread instead, behind a bounded number of pending
 jobs: when :data:`MAX_PENDING` bodies wait already, the next is refused at once (503 ``busy``)
-rather than queued without end. The worker yields the interpreter every :data:`YIELD_EVERY`
-frames, so the event loop gets the GIL back within milliseconds.
+rather than queued without end. The worker pauses briefly every :data:`YIELD_EVERY` frames, so
+the event loop gets the GIL back within milliseconds.
 
 Limits, the same for every encoding (one object, a JSON array, JSON Lines, a WebSocket message):
 a body of at most ``MAX_BODY_BYTES``, at most :data:`MAX_BODY_FRAMES` frames, a line of at most
@@ -37,8 +37,11 @@ from app.live.runtime import Runtime
 MAX_BODY_BYTES = 4 * 1024 * 1024
 #: Bodies waiting for (or in) the worker before new ones are refused with 503.
 MAX_PENDING = 8
-#: Frames the worker handles between giving the interpreter to other threads.
-YIELD_EVERY = 64
+#: Frames the worker handles between giving the interpreter to other threads, and for how long:
+#: a real sleep, not ``sleep(0)``, which gives the GIL back but usually takes it again before the
+#: event loop's thread has woken up. (10 000 frames pay 10000/32 x 0.2 ms = 60 ms for it.)
+YIELD_EVERY = 32
+YIELD_S = 0.0002
 #: At most this many error messages are returned for one batch (all are counted).
 MAX_REPORTED_ERRORS = 10
 
@@ -86,7 +89,7 @@ def frame_items(body: bytes, content_type: str) -> list[Item]:
             except FrameFormatError as error:
                 items.append((f"line {i}", error))
             if i % YIELD_EVERY == 0:
-                time.sleep(0)
+                time.sleep(YIELD_S)
     return items
 
 
@@ -115,7 +118,7 @@ def ingest_items(runtime: Runtime, items: list[Item], producer: Producer) -> dic
             if len(errors) < MAX_REPORTED_ERRORS:
                 errors.append(error)
         if n % YIELD_EVERY == YIELD_EVERY - 1:
-            time.sleep(0)  # let the event loop have the interpreter
+            time.sleep(YIELD_S)  # let the event loop have the interpreter
     outcome: dict[str, Any] = {"accepted": accepted, "rejected": rejected, "t": last_t}
     if errors:
         outcome.update(
