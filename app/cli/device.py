@@ -166,8 +166,8 @@ def endpoint(url: str) -> tuple[str, str]:
         kind, default = "http", "/api/frames"
     else:
         raise ValueError(f"--url must start with http://, https://, ws:// or wss://, got {url!r}")
-    if parsed.path in ("", "/"):
-        url = url.rstrip("/") + default
+    if parsed.path in ("", "/"):  # (keeps a ?token=... query where it belongs)
+        url = parsed._replace(path=default).geturl()
     return kind, url
 
 

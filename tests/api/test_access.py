@@ -6,6 +6,7 @@ Every way a web page in the operator's browser could reach the robot is tried: a
 
 from __future__ import annotations
 
+import logging
 import socket
 import time
 
@@ -279,3 +280,29 @@ def test_accepted_sockets_send_at_once_and_slow_headers_are_cut(server, monkeypa
         assert slow.recv(1024) == b""  # closed by the server
         assert time.monotonic() - started < WAIT_S
     assert HeaderTimeoutH11Protocol.timed_out == before + 1
+
+
+def test_a_client_hanging_up_mid_body_leaves_no_traceback(server, client, caplog) -> None:
+    uvicorn_log = logging.getLogger("uvicorn.error")  # (uvicorn's loggers do not propagate)
+    uvicorn_log.addHandler(caplog.handler)
+    try:
+        _hang_up_mid_body(server, client)
+    finally:
+        uvicorn_log.removeHandler(caplog.handler)
+    assert [r.getMessage() for r in caplog.records if r.levelno >= logging.ERROR] == []
+
+
+def _hang_up_mid_body(server, client) -> None:
+    for path in ("/api/frames", "/api/config"):
+        with socket.create_connection(("127.0.0.1", server.port), timeout=WAIT_S) as gone:
+            method = "POST" if path == "/api/frames" else "PATCH"
+            gone.sendall(
+                f"{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                "Content-Type: application/json\r\nContent-Length: 60000\r\n\r\n".encode()
+                + b'{"t": 1.0, "bodies": ['
+            )
+            time.sleep(0.2)  # the server is reading the body when the client goes
+    deadline = time.monotonic() + 1.0
+    while time.monotonic() < deadline:
+        assert client.get("/api/health").status_code == 200
+        time.sleep(0.1)
