@@ -44,10 +44,10 @@ def test_a_producer_that_stops_mid_gesture_ends_it_and_stops_the_robot(server) -
         for obj in objects:
             producer.send(json.dumps(obj))
             time.sleep(1 / 120)  # faster than real time, but no stall between frames
+        last_frame_wall = time.time()
         started = events.wait_for(lambda e: e["type"] == "pointing_started")
         robot = client.get("/api/robot").json()
         assert robot["command"] is not None  # the robot follows the gesture
-        last_frame_wall = time.time()
         ended = events.wait_for(lambda e: e["type"] == "pointing_ended")
         lost = events.wait_for(lambda e: e["type"] == "tracking_lost")
         # (the socket is still open: silence, not a hang-up, triggers the rule)
@@ -64,6 +64,10 @@ def test_a_producer_that_stops_mid_gesture_ends_it_and_stops_the_robot(server) -
         assert 0.8 * STALL_S <= health["last_stall_s"] <= STALL_S
         # ... and seen by a client soon after (bus time vs. this process's send time)
         assert lost["wall_time"] - last_frame_wall < STALL_S + 0.5
+        print(
+            f"stall acted {health['last_stall_s']:.3f} s after the last frame; tracking_lost "
+            f"published {lost['wall_time'] - last_frame_wall:.3f} s after the client's last send"
+        )
         assert client.get("/api/state").json()["bodies"] == []
         # Frames again: the stall is over, but nobody steers until a new gesture is held.
         t = g.frames[hold_end].t
