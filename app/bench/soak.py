@@ -21,6 +21,7 @@ dropped. ``pointbot bench --only soak --minutes N`` runs it (default 1 minute).
 from __future__ import annotations
 
 import asyncio
+import http.client
 import json
 import os
 import re
@@ -32,8 +33,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
-import httpx
 import numpy as np
 import orjson
 import websockets
@@ -254,8 +255,7 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
     rss.append(round(_rss_mb(server.pid), 1))
     cpu_share = (_cpu_s(server.pid) - cpu0) / (time.monotonic() - wall0)
     polled = json.loads(poller.communicate(timeout=60)[0] or "{}")
-    with httpx.Client(base_url=api, trust_env=False) as client:
-        health = client.get("/api/health").json()
+    health = _HealthClient(api).get()
     last_id = health["last_event_id"]
     readers = [s for s in tally.subscribers if s.reads]
     lost = [
@@ -309,20 +309,44 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
     }
 
 
+class _HealthClient:
+    """``GET /api/health`` over one keep-alive connection (reconnecting after an error)."""
+
+    def __init__(self, api: str) -> None:
+        parts = urlsplit(api)
+        self._address = (parts.hostname or "127.0.0.1", parts.port or 80)
+        self._connection: http.client.HTTPConnection | None = None
+
+    def get(self) -> dict[str, Any]:
+        if self._connection is None:
+            self._connection = http.client.HTTPConnection(*self._address, timeout=10.0)
+        try:
+            self._connection.request("GET", "/api/health")
+            response = self._connection.getresponse()
+            body = response.read()
+        except (OSError, http.client.HTTPException):
+            self._connection.close()
+            self._connection = None
+            raise
+        if response.status != 200:
+            raise OSError(f"/api/health: HTTP {response.status}")
+        return json.loads(body)
+
+
 def poll_health(api: str, seconds: float) -> dict[str, Any]:
     """Asks /api/health every 100 ms over one keep-alive connection; latency figures."""
     latencies: list[float] = []
     errors = 0
     end = time.monotonic() + seconds
-    with httpx.Client(base_url=api, trust_env=False, timeout=10.0) as client:
-        while time.monotonic() < end:
-            started = time.perf_counter()
-            try:
-                client.get("/api/health").raise_for_status()
-                latencies.append((time.perf_counter() - started) * 1000.0)
-            except httpx.HTTPError:
-                errors += 1
-            time.sleep(max(0.0, HEALTH_PERIOD_S - (time.perf_counter() - started)))
+    client = _HealthClient(api)
+    while time.monotonic() < end:
+        started = time.perf_counter()
+        try:
+            client.get()
+            latencies.append((time.perf_counter() - started) * 1000.0)
+        except (OSError, http.client.HTTPException, ValueError):
+            errors += 1
+        time.sleep(max(0.0, HEALTH_PERIOD_S - (time.perf_counter() - started)))
     values = np.asarray(latencies) if latencies else np.asarray([float("nan")])
     return {
         "health_ms": {
