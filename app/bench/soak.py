@@ -39,6 +39,7 @@ import numpy as np
 import orjson
 import websockets
 from websockets.asyncio.client import connect
+from websockets.typing import Subprotocol
 
 from app.bench.ingest import gesture_stream
 from app.device.frame_format import frame_to_obj
@@ -129,7 +130,7 @@ async def _subscribe(url: str, sub: Subscriber, stop: asyncio.Event) -> None:
 
 
 async def _view(url: str, stop: asyncio.Event, tally: Tally) -> None:
-    protocol = f"viser-v{_viser_version()}"
+    protocol = Subprotocol(f"viser-v{_viser_version()}")
     try:
         async with connect(
             url,

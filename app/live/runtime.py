@@ -308,7 +308,7 @@ class Runtime:
             )
         )
 
-    def source_stalled(self) -> list[dict[str, Any]]:
+    def source_stalled(self) -> list[EventRecord]:
         """The dead-man rule, on the loop thread: ends the operator's gesture
         (``pointing_ended``, reason ``source_stalled``), loses tracking, stops the robot."""
         events = self._recognizer.source_stalled("source_stalled")
