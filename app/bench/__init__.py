@@ -19,6 +19,7 @@ BENCHMARKS: dict[str, str] = {
     "scene": "app.bench.scene:bench_scene",
     "memory": "app.bench.memory:bench_memory",
     "sim": "app.bench.sim:bench_sim",
+    "keepalive": "app.bench.keepalive:bench_keepalive",
     "soak": "app.bench.soak:bench_soak",
 }
 #: Benchmarks left out of a plain ``pointbot bench`` (they run for minutes): ask with --only.
