@@ -37,7 +37,7 @@ async def health(request: Request, runtime: RuntimeDep) -> HealthOut:
     state = request.app.state
     stats = runtime.stats
     source_status = _source_status(runtime)
-    scene_stats = state.scene_stats() if callable(state.scene_stats) else None
+    scene_stats = state.scene_stats() if state.scene_stats is not None else None
     stall = runtime.watchdog.state()
     degraded = (
         not runtime.running
