@@ -29,6 +29,11 @@ log = logging.getLogger("pointbot.http")
 HEADER_TIMEOUT_S = 10.0
 #: An idle keep-alive connection is closed after this long.
 KEEP_ALIVE_S = 5
+#: A WebSocket peer that answers no ping for this long is dropped. Generous: a producer's pong
+#: waits behind its unread frames when the server falls behind, which is backlog, not death
+#: (a silent producer is the dead-man rule's business, within a second).
+WS_PING_INTERVAL_S = 20.0
+WS_PING_TIMEOUT_S = 60.0
 #: The largest WebSocket message uvicorn reads (the ingest limit is checked again, with a reply).
 WS_MAX_BYTES = 8 * 1024 * 1024
 
@@ -104,4 +109,6 @@ def uvicorn_config(app: Any) -> uvicorn.Config:
         timeout_keep_alive=KEEP_ALIVE_S,
         timeout_graceful_shutdown=1,
         ws_max_size=WS_MAX_BYTES,
+        ws_ping_interval=WS_PING_INTERVAL_S,
+        ws_ping_timeout=WS_PING_TIMEOUT_S,
     )

@@ -26,6 +26,6 @@ BENCHMARKS: dict[str, str] = {
 ON_REQUEST = frozenset({"soak"})
 
 
-def load(key: str) -> Callable[[], dict[str, Any]]:
+def load(key: str) -> Callable[..., dict[str, Any]]:
     module_name, _, function = BENCHMARKS[key].partition(":")
     return getattr(importlib.import_module(module_name), function)

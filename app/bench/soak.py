@@ -13,6 +13,9 @@ What runs, all on loopback against one server process (the real CLI, viser inclu
 * a health poller (its own process, so the crowd's clients do not delay its clock) asking
   ``/api/health`` every 100 ms on one keep-alive connection.
 
+The producers run in a process of their own, the subscribers and viewers in this one, so a busy
+client cannot make the producers late; a producer whose connection drops reconnects (counted).
+
 It reports events lost per reading subscriber (ids are consecutive, so a gap is a loss),
 health latency p50/p99/max, the server's RSS once a minute, and frames sent, accepted and
 dropped. ``pointbot bench --only soak --minutes N`` runs it (default 1 minute).
@@ -88,6 +91,7 @@ class Tally:
     late_sends: int = 0
     viewer_messages: int = 0
     viewer_errors: int = 0
+    reconnects: int = 0
     subscribers: list[Subscriber] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
 
@@ -95,22 +99,31 @@ class Tally:
 async def _produce(
     url: str, frames: list[dict[str, Any]], stop: asyncio.Event, tally: Tally
 ) -> None:
+    """30 frames a second on one schedule; a dropped connection is reopened (as a tracker
+    would) and counted, and the schedule goes on."""
     period = 1.0 / RATE_HZ
-    async with connect(url, max_size=None, open_timeout=20) as socket:
-        start = time.monotonic()
-        k = 0
-        while not stop.is_set():
-            due = start + k * period
-            delay = due - time.monotonic()
-            if delay > 0:
-                await asyncio.sleep(delay)
-            elif delay < -period:
-                tally.late_sends += 1
-            obj = dict(frames[k % len(frames)])
-            obj["t"] = k * period
-            await socket.send(orjson.dumps(obj).decode())
-            tally.frames_sent += 1
-            k += 1
+    start = time.monotonic()
+    k = 0
+    while not stop.is_set():
+        try:
+            async with connect(url, max_size=None, open_timeout=20) as socket:
+                while not stop.is_set():
+                    due = start + k * period
+                    delay = due - time.monotonic()
+                    if delay > 0:
+                        await asyncio.sleep(delay)
+                    elif delay < -period:
+                        tally.late_sends += 1
+                    obj = dict(frames[k % len(frames)])
+                    obj["t"] = k * period
+                    await socket.send(orjson.dumps(obj).decode())
+                    tally.frames_sent += 1
+                    k += 1
+        except (OSError, websockets.WebSocketException) as error:
+            tally.reconnects += 1
+            if len(tally.errors) < 5:
+                tally.errors.append(f"producer: {error!r}")
+            await asyncio.sleep(0.5)
 
 
 async def _subscribe(url: str, sub: Subscriber, stop: asyncio.Event) -> None:
@@ -156,6 +169,8 @@ def _viser_version() -> str:
 
 
 async def _crowd(api_ws: str, viser_ws: str, seconds: float, tally: Tally) -> None:
+    """Subscribers and viewers here; the producers in their own process (so this crowd's
+    clients cannot make them late), started once everyone is connected."""
     stop = asyncio.Event()
     tally.subscribers = [Subscriber(reads=i >= NON_READERS) for i in range(SUBSCRIBERS)]
     tasks = [
@@ -163,8 +178,30 @@ async def _crowd(api_ws: str, viser_ws: str, seconds: float, tally: Tally) -> No
     ]
     tasks += [asyncio.create_task(_view(viser_ws, stop, tally)) for _ in range(VIEWERS)]
     await asyncio.sleep(2.0)  # everyone connected before the first frame
+    producers = await asyncio.create_subprocess_exec(
+        sys.executable, "-m", "app.bench.soak", "--produce", api_ws, "--seconds", str(seconds),
+        stdout=asyncio.subprocess.PIPE,
+    )  # fmt: skip
+    out, _ = await producers.communicate()
+    produced = json.loads(out or b"{}")
+    tally.frames_sent = produced.get("frames_sent", 0)
+    tally.late_sends = produced.get("late_sends", 0)
+    tally.reconnects = produced.get("reconnects", 0)
+    tally.errors += produced.get("errors", [])
+    stop.set()
+    # The tail: the last events, and the dead-man's (the producers just went silent).
+    await asyncio.sleep(3.0)
+    for task in tasks:
+        task.cancel()
+    await asyncio.gather(*tasks, return_exceptions=True)
+
+
+async def _produce_all(api_ws: str, seconds: float) -> dict[str, Any]:
+    """The 4 producers for ``seconds`` (the ``--produce`` process)."""
+    tally = Tally()
+    stop = asyncio.Event()
     frames = [producer_frames(seed) for seed in range(PRODUCERS)]
-    producers = [
+    tasks = [
         asyncio.create_task(
             _produce(f"{api_ws}/ws/frames?ack=none&producer=p{i}", frames[i], stop, tally)
         )
@@ -172,16 +209,17 @@ async def _crowd(api_ws: str, viser_ws: str, seconds: float, tally: Tally) -> No
     ]
     await asyncio.sleep(seconds)
     stop.set()
-    for task in producers:
+    for task in tasks:
         try:
             await task
         except Exception as error:  # a producer that failed is a finding, not a crash
             tally.errors.append(f"producer: {error!r}")
-    # The tail: the last events, and the dead-man's (the producers just went silent).
-    await asyncio.sleep(3.0)
-    for task in tasks:
-        task.cancel()
-    await asyncio.gather(*tasks, return_exceptions=True)
+    return {
+        "frames_sent": tally.frames_sent,
+        "late_sends": tally.late_sends,
+        "reconnects": tally.reconnects,
+        "errors": tally.errors[:5],
+    }
 
 
 def _cpu_s(pid: int) -> float:
@@ -281,6 +319,7 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
             "dropped_in_queue": health["source_status"]["frames_dropped"],
             "processed": health["frames"],
             "late_sends": tally.late_sends,
+            "producer_reconnects": tally.reconnects,
         },
         "events": {
             "published": last_id,
@@ -363,5 +402,7 @@ def poll_health(api: str, seconds: float) -> dict[str, Any]:
 if __name__ == "__main__":
     if len(sys.argv) == 5 and sys.argv[1] == "--poll":
         print(json.dumps(poll_health(sys.argv[2], float(sys.argv[4]))))
+    elif len(sys.argv) == 5 and sys.argv[1] == "--produce":
+        print(json.dumps(asyncio.run(_produce_all(sys.argv[2], float(sys.argv[4])))))
     else:
         print(json.dumps(bench_soak(float(os.environ.get("POINTBOT_SOAK_MINUTES", "1")))))

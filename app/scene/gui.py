@@ -103,27 +103,27 @@ class PointbotGui:
             self.source_info = gui.add_markdown(f"**{self.runtime.source_name}**")
             if not isinstance(source, InteractiveSource):
                 return
-            mode = gui.adddropdown(
+            mode = gui.add_dropdown(
                 "Operator",
                 ("auto", "manual") if source.guided else ("manual",),
                 initial_value=source.mode,
                 hint="auto: the virtual operator guides the robot; manual: you point.",
             )
-            heading = gui.addslider(
+            heading = gui.add_slider(
                 "Heading (°)", min=0, max=355, step=5, initial_value=0,
                 hint="Map heading the synthetic person points at (0 = north, clockwise).",
             )  # fmt: skip
-            arm = gui.adddropdown("Arm", ("auto", "left", "right"), initial_value="auto")
-            speed_hand = gui.addslider(
+            arm = gui.add_dropdown("Arm", ("auto", "left", "right"), initial_value="auto")
+            speed_hand = gui.add_slider(
                 "Speed hand H (m)", min=-0.6, max=0.6, step=0.05, initial_value=0.0,
                 hint="The other hand's height minus the head's (equation 2).",
             )  # fmt: skip
             point = gui.add_button("Point", icon=viser.Icon.HAND_FINGER)
-            hold = gui.addcheckbox(
+            hold = gui.add_checkbox(
                 "Keep pointing", False,
                 hint="Hold the arm up; move the heading and speed-hand sliders to steer live.",
             )  # fmt: skip
-            action = gui.adddropdown(
+            action = gui.add_dropdown(
                 "Not pointing", ACTION_KINDS, initial_value=ACTION_KINDS[0],
                 hint="Everyday actions that bring a hand to shoulder height: the robust preset "
                 "must not take them for pointing.",
@@ -134,7 +134,7 @@ class PointbotGui:
                 "Add noise skeleton", icon=viser.Icon.GHOST,
                 hint="A sensor ghost for 3 s: the plausibility checks must reject it.",
             )  # fmt: skip
-            noise = gui.addslider(
+            noise = gui.add_slider(
                 "Sensor noise", min=0.0, max=3.0, step=0.1,
                 initial_value=float(source.noise_level),
                 hint="Kinect v2 jitter, scaled: 1 is a real sensor in clear view, 0 is perfect.",
