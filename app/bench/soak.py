@@ -11,7 +11,9 @@ What runs, all on loopback against one server process (the real CLI, viser inclu
 * 10 viewers of the 3D scene, each a WebSocket client of viser reading every message, as a
   browser tab would;
 * a health poller (its own process, so the crowd's clients do not delay its clock) asking
-  ``/api/health`` every 100 ms on one keep-alive connection.
+  ``/api/health`` every 100 ms on one keep-alive connection, and each time right after that an
+  idle reference server (the same command, nothing connected): the machine's own share of the
+  latency, measured in the same run.
 
 The producers run in a process of their own, the subscribers and viewers in this one, so a busy
 client cannot make the producers late; a producer whose connection drops reconnects (counted).
@@ -261,19 +263,25 @@ def bench_soak(minutes: float = 1.0) -> dict[str, Any]:
     seconds = minutes * 60.0
     with tempfile.TemporaryDirectory(prefix="pointbot-soak-") as workdir:
         server, api, viser_url = _start_server(workdir)
+        # The same server with nothing to do, asked by the same poller at the same moments: how
+        # much of the latency is this machine rather than the load.
+        reference, reference_api, _ = _start_server(workdir)
         try:
-            return _run(server, api, viser_url, seconds)
+            return _run(server, api, viser_url, seconds, reference_api)
         finally:
-            server.terminate()
-            try:
-                server.wait(10)
-            except subprocess.TimeoutExpired:
-                server.kill()
+            for process in (server, reference):
+                process.terminate()
+                try:
+                    process.wait(10)
+                except subprocess.TimeoutExpired:
+                    process.kill()
 
 
-def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float) -> dict[str, Any]:
+def _run(
+    server: subprocess.Popen[str], api: str, viser_url: str, seconds: float, reference_api: str
+) -> dict[str, Any]:
     poller = subprocess.Popen(
-        [sys.executable, "-m", "app.bench.soak", "--poll", api, "--seconds", str(seconds + 2)],
+        [sys.executable, "-m", "app.bench.soak", "--poll", api, reference_api, str(seconds + 2)],
         stdout=subprocess.PIPE,
         text=True,
     )
@@ -331,6 +339,7 @@ def _run(server: subprocess.Popen[str], api: str, viser_url: str, seconds: float
             "dropped_for_non_readers": health["ws_dropped"],
         },
         "health_ms": polled.get("health_ms"),
+        "health_ms_idle_reference": polled.get("reference_ms"),
         "health_errors": polled.get("errors"),
         "rss_mb_per_minute": rss,
         "rss_growth_mb": round(rss[-1] - rss[1], 1) if len(rss) > 2 else None,
@@ -373,35 +382,41 @@ class _HealthClient:
         return json.loads(body)
 
 
-def poll_health(api: str, seconds: float) -> dict[str, Any]:
-    """Asks /api/health every 100 ms over one keep-alive connection; latency figures."""
+def poll_health(api: str, reference_api: str, seconds: float) -> dict[str, Any]:
+    """Asks /api/health every 100 ms over one keep-alive connection, and an idle reference
+    server right after each time; latency figures for both."""
     latencies: list[float] = []
+    reference: list[float] = []
     errors = 0
     end = time.monotonic() + seconds
-    client = _HealthClient(api)
+    client, idle = _HealthClient(api), _HealthClient(reference_api)
     while time.monotonic() < end:
         started = time.perf_counter()
         try:
             client.get()
             latencies.append((time.perf_counter() - started) * 1000.0)
+            asked = time.perf_counter()
+            idle.get()
+            reference.append((time.perf_counter() - asked) * 1000.0)
         except (OSError, http.client.HTTPException, ValueError):
             errors += 1
         time.sleep(max(0.0, HEALTH_PERIOD_S - (time.perf_counter() - started)))
-    values = np.asarray(latencies) if latencies else np.asarray([float("nan")])
+    return {"health_ms": _figures(latencies), "reference_ms": _figures(reference), "errors": errors}
+
+
+def _figures(values_ms: list[float]) -> dict[str, float]:
+    values = np.asarray(values_ms) if values_ms else np.asarray([float("nan")])
     return {
-        "health_ms": {
-            "p50": round(float(np.percentile(values, 50)), 2),
-            "p99": round(float(np.percentile(values, 99)), 2),
-            "max": round(float(values.max()), 2),
-            "n": len(latencies),
-        },
-        "errors": errors,
+        "p50": round(float(np.percentile(values, 50)), 2),
+        "p99": round(float(np.percentile(values, 99)), 2),
+        "max": round(float(values.max()), 2),
+        "n": len(values_ms),
     }
 
 
 if __name__ == "__main__":
     if len(sys.argv) == 5 and sys.argv[1] == "--poll":
-        print(json.dumps(poll_health(sys.argv[2], float(sys.argv[4]))))
+        print(json.dumps(poll_health(sys.argv[2], sys.argv[3], float(sys.argv[4]))))
     elif len(sys.argv) == 5 and sys.argv[1] == "--produce":
         print(json.dumps(asyncio.run(_produce_all(sys.argv[2], float(sys.argv[4])))))
     else:

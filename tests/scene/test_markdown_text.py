@@ -24,6 +24,7 @@ def test_event_lines_escape_ids_and_reasons() -> None:
         heading_deg=0.0,
         compass="N",
         speed=1.0,
+        detection_s=1.0,
         reason="source_stalled",
     )
     line = event_line(EventRecord(7, 0.0, ended))
