@@ -7,33 +7,45 @@ a bad frame, counting it itself; the API counts it too, in ``/api/health``.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 from app.device.frame_format import FrameFormatError, Header
+from app.device.ingest import Producer
+from app.pipeline.skeleton import Frame
 
 IngestError = FrameFormatError
 
 
-def supports_ingest(source: Any) -> bool:
-    return callable(getattr(source, "submit_obj", None))
+@runtime_checkable
+class IngestTarget(Protocol):
+    """A source frames can be pushed into (:class:`~app.device.ingest.IngestSource`)."""
+
+    def submit_obj(
+        self,
+        obj: Any,
+        where: str = "frame",
+        header: Header | None = None,
+        producer: Producer | None = None,
+    ) -> Frame:
+        """Validates and queues one decoded frame; raises FrameFormatError (what and where).
+
+        ``producer`` says who sent it (its clock and body-id prefix; None: the unnamed one)."""
+        ...
+
+
+def supports_ingest(source: object) -> bool:
+    return isinstance(source, IngestTarget)
 
 
 def submit_obj(
-    source: Any,
+    source: IngestTarget,
     obj: Any,
     where: str = "frame",
     header: Header | None = None,
-    producer: Any = None,
+    producer: Producer | None = None,
 ) -> float:
     """Validates and queues one decoded frame object; returns its ``t`` (the producer's own).
 
-    ``producer`` (an :class:`~app.device.ingest.Producer`) selects the time base and body-id
-    prefix; sources without producers are called as before.
+    ``producer`` selects the time base and the body-id prefix (:mod:`app.device.ingest`).
     """
-    if producer is not None:
-        frame = source.submit_obj(obj, where, header, producer)
-    elif header is not None:
-        frame = source.submit_obj(obj, where, header)
-    else:
-        frame = source.submit_obj(obj, where)
-    return float(frame.t)
+    return float(source.submit_obj(obj, where, header, producer).t)
