@@ -30,7 +30,7 @@ from app.device.frame_format import (
     parse_header,
 )
 from app.device.ingest import MAX_BODY_FRAMES, Producer
-from app.live.ingest import IngestError, submit_obj
+from app.live.ingest import IngestError, IngestTarget, submit_obj
 from app.live.runtime import Runtime
 
 #: The largest request body or WebSocket message (a batch of frames).
@@ -99,6 +99,8 @@ def ingest_items(runtime: Runtime, items: list[Item], producer: Producer) -> dic
     A first item that is a header (``{"format": "pointbot-frames", ...}``) applies to the rest,
     as in a file.
     """
+    target = runtime.source
+    assert isinstance(target, IngestTarget)  # the routes refuse other sources (409)
     header = Header()
     accepted = rejected = 0
     last_t = None
@@ -110,7 +112,7 @@ def ingest_items(runtime: Runtime, items: list[Item], producer: Producer) -> dic
             if n == 0 and is_header(obj):
                 header = parse_header(obj, where)
                 continue
-            last_t = submit_obj(runtime.source, obj, where, header, producer)
+            last_t = submit_obj(target, obj, where, header, producer)
             accepted += 1
         except IngestError as error:
             rejected += 1
