@@ -26,7 +26,6 @@ dropped. ``pointbot bench --only soak --minutes N`` runs it (default 1 minute).
 from __future__ import annotations
 
 import asyncio
-import http.client
 import json
 import os
 import re
@@ -38,15 +37,14 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-from urllib.parse import urlsplit
 
-import numpy as np
 import orjson
 import websockets
 from websockets.asyncio.client import connect
 from websockets.typing import Subprotocol
 
 from app.bench.ingest import gesture_stream
+from app.bench.soak_health import HealthClient
 from app.device.frame_format import frame_to_obj
 from app.device.synthetic import SyntheticPerson, VirtualOperator
 from app.device.synthetic.body_model import Placement
@@ -57,7 +55,6 @@ RATE_HZ = 30.0
 SUBSCRIBERS = 100
 NON_READERS = 10
 VIEWERS = 10
-HEALTH_PERIOD_S = 0.1
 
 
 def producer_frames(seed: int) -> list[dict[str, Any]]:
@@ -281,7 +278,7 @@ def _run(
     server: subprocess.Popen[str], api: str, viser_url: str, seconds: float, reference_api: str
 ) -> dict[str, Any]:
     poller = subprocess.Popen(
-        [sys.executable, "-m", "app.bench.soak", "--poll", api, reference_api, str(seconds + 2)],
+        [sys.executable, "-m", "app.bench.soak_health", api, reference_api, str(seconds + 2)],
         stdout=subprocess.PIPE,
         text=True,
     )
@@ -302,7 +299,7 @@ def _run(
     rss.append(round(_rss_mb(server.pid), 1))
     cpu_share = (_cpu_s(server.pid) - cpu0) / (time.monotonic() - wall0)
     polled = json.loads(poller.communicate(timeout=60)[0] or "{}")
-    health = _HealthClient(api).get()
+    health = HealthClient(api).get()
     last_id = health["last_event_id"]
     readers = [s for s in tally.subscribers if s.reads]
     lost = [
@@ -358,66 +355,8 @@ def _run(
     }
 
 
-class _HealthClient:
-    """``GET /api/health`` over one keep-alive connection (reconnecting after an error)."""
-
-    def __init__(self, api: str) -> None:
-        parts = urlsplit(api)
-        self._address = (parts.hostname or "127.0.0.1", parts.port or 80)
-        self._connection: http.client.HTTPConnection | None = None
-
-    def get(self) -> dict[str, Any]:
-        if self._connection is None:
-            self._connection = http.client.HTTPConnection(*self._address, timeout=10.0)
-        try:
-            self._connection.request("GET", "/api/health")
-            response = self._connection.getresponse()
-            body = response.read()
-        except (OSError, http.client.HTTPException):
-            self._connection.close()
-            self._connection = None
-            raise
-        if response.status != 200:
-            raise OSError(f"/api/health: HTTP {response.status}")
-        return json.loads(body)
-
-
-def poll_health(api: str, reference_api: str, seconds: float) -> dict[str, Any]:
-    """Asks /api/health every 100 ms over one keep-alive connection, and an idle reference
-    server right after each time; latency figures for both."""
-    latencies: list[float] = []
-    reference: list[float] = []
-    errors = 0
-    end = time.monotonic() + seconds
-    client, idle = _HealthClient(api), _HealthClient(reference_api)
-    while time.monotonic() < end:
-        started = time.perf_counter()
-        try:
-            client.get()
-            latencies.append((time.perf_counter() - started) * 1000.0)
-            asked = time.perf_counter()
-            idle.get()
-            reference.append((time.perf_counter() - asked) * 1000.0)
-        except (OSError, http.client.HTTPException, ValueError):
-            errors += 1
-        time.sleep(max(0.0, HEALTH_PERIOD_S - (time.perf_counter() - started)))
-    return {"health_ms": _figures(latencies), "reference_ms": _figures(reference), "errors": errors}
-
-
-def _figures(values_ms: list[float]) -> dict[str, float]:
-    values = np.asarray(values_ms) if values_ms else np.asarray([float("nan")])
-    return {
-        "p50": round(float(np.percentile(values, 50)), 2),
-        "p99": round(float(np.percentile(values, 99)), 2),
-        "max": round(float(values.max()), 2),
-        "n": len(values_ms),
-    }
-
-
 if __name__ == "__main__":
-    if len(sys.argv) == 5 and sys.argv[1] == "--poll":
-        print(json.dumps(poll_health(sys.argv[2], sys.argv[3], float(sys.argv[4]))))
-    elif len(sys.argv) == 5 and sys.argv[1] == "--produce":
+    if len(sys.argv) == 5 and sys.argv[1] == "--produce":
         print(json.dumps(asyncio.run(_produce_all(sys.argv[2], float(sys.argv[4])))))
     else:
         print(json.dumps(bench_soak(float(os.environ.get("POINTBOT_SOAK_MINUTES", "1")))))

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from app.device.recorder import FrameRecorder
+from app.pipeline.events import RecordingFailed
 from app.pipeline.skeleton import Frame
 
 log = logging.getLogger("pointbot.recording")
@@ -35,6 +36,20 @@ class RecordingWriteError(OSError):
     def __init__(self, details: dict[str, Any]) -> None:
         super().__init__(f"{details['path']}: {details['message']}")
         self.details = details
+
+
+def recording_failed_event(sink: object, error: Exception, t: float) -> RecordingFailed:
+    """The ``recording_failed`` event for a frame sink's failure (any sink, any error)."""
+    details = getattr(error, "details", None)
+    if not isinstance(details, dict):
+        log.error("frame sink %s failed: %s", type(sink).__name__, error)
+        details = {"message": f"{type(error).__name__}: {error}"}
+    return RecordingFailed(
+        t=t,
+        path=details.get("path"),
+        frames=int(details.get("frames", 0)),
+        message=str(details.get("message", "")),
+    )
 
 
 class RecordingManager:

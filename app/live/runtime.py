@@ -29,11 +29,10 @@ from app.config import PRESETS, PointbotConfig
 from app.device.source import EndOfStream, FrameSource
 from app.live.bus import EventBus, EventRecord
 from app.live.protocols import FrameSink, RobotLink
-from app.live.recording import RecordingManager
+from app.live.recording import RecordingManager, recording_failed_event
 from app.live.stats import InputErrors, Stats
 from app.pipeline.events import (
     ConfigChanged,
-    RecordingFailed,
     RobotPaused,
     RobotResumed,
 )
@@ -292,21 +291,11 @@ class Runtime:
 
     def _sink_failed(self, sink: FrameSink, error: Exception, frame: Frame) -> None:
         """Stops a failed sink and says so: counted, and ``recording_failed`` on the bus."""
-        details = getattr(error, "details", None)
-        if not isinstance(details, dict):
-            log.error("frame sink %s failed: %s", type(sink).__name__, error)
-            details = {"message": f"{type(error).__name__}: {error}"}
-        self.input_errors.count("recording", str(details.get("message", error)))
+        event = recording_failed_event(sink, error, frame.t)
+        self.input_errors.count("recording", event.message)
         with contextlib.suppress(Exception):
             sink.stop()
-        self.bus.publish(
-            RecordingFailed(
-                t=frame.t,
-                path=details.get("path"),
-                frames=int(details.get("frames", 0)),
-                message=str(details.get("message", "")),
-            )
-        )
+        self.bus.publish(event)
 
     def source_stalled(self) -> list[EventRecord]:
         """The dead-man rule, on the loop thread: ends the operator's gesture
