@@ -6,4 +6,6 @@ from pydantic import BaseModel, ConfigDict
 
 
 class Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    # strict: a config is a control surface; "1.5" is not a number and "yes" is not a bool
+    # (pydantic's lax mode would accept both). An int still counts as a float.
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, strict=True)

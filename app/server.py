@@ -22,7 +22,7 @@ import logging
 import socket
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,15 +30,18 @@ from typing import Any
 import uvicorn
 from fastapi import FastAPI
 
+from app.access import AccessPolicy, resolve_token
 from app.api import close_event_sockets, create_api
 from app.config import PointbotConfig
 from app.device.registry import open_source, resolve
 from app.device.source import FrameSource
+from app.http_server import listening_socket, uvicorn_config
 from app.interop.hub import attach, is_zenoh, prepare_config
 from app.live.demo import DemoSource, demo_restart_hook
 from app.live.recording import RecordingManager
 from app.live.robot_link import SimulationLink
 from app.live.runtime import Runtime, Snapshot
+from app.viser_guard import guard_viser, viser_host
 
 log = logging.getLogger("pointbot.server")
 
@@ -74,8 +77,11 @@ def build_app(
     file: str | Path | None = None,
     realtime: bool = True,
     recordings_dir: str | Path = "recordings",
+    policy: AccessPolicy | None = None,
 ) -> tuple[FastAPI, Runtime]:
-    """The FastAPI app and its (not yet started) runtime, for a source object or name."""
+    """The FastAPI app and its (not yet started) runtime, for a source object or name.
+
+    ``policy`` says who may call the API (default: loopback Host names, no token)."""
     config = config or PointbotConfig()
     if is_zenoh(source):
         config = prepare_config(config)
@@ -99,7 +105,7 @@ def build_app(
         runtime.on_config(lambda new, _origin: demo.set_config(new))
         if demo.sim is not None:
             runtime.add_frame_hook(demo_restart_hook(runtime, demo))
-    return create_api(runtime), runtime
+    return create_api(runtime, policy=policy), runtime
 
 
 @dataclass
@@ -113,6 +119,9 @@ class RunningServer:
     viser_port: int | None
     viser: Any = None
     scene: Any = None
+    token: str | None = None
+    """The token every API call needs (None: none needed)."""
+    viser_host: str | None = None
     _uvicorn: uvicorn.Server | None = None
     _thread: threading.Thread | None = None
     _stopped: bool = field(default=False)
@@ -126,7 +135,7 @@ class RunningServer:
     def viser_url(self) -> str | None:
         if self.viser_port is None:
             return None
-        return f"http://{_url_host(self.host)}:{self.viser_port}"
+        return f"http://{_url_host(self.viser_host or self.host)}:{self.viser_port}"
 
     @property
     def ws_url(self) -> str:
@@ -175,6 +184,9 @@ def start_server(
     realtime: bool = True,
     recordings_dir: str | Path = "recordings",
     publish: Sequence[str] = (),
+    token: str | None = None,
+    allow_hosts: Iterable[str] = (),
+    allow_origins: Iterable[str] = (),
 ) -> RunningServer:
     """Starts the pipeline, uvicorn (REST, WebSockets, landing page) and viser (3D view).
 
@@ -182,21 +194,40 @@ def start_server(
     (API-only benchmarks). ``publish`` adds zenoh endpoints to ``config.publish``
     (docs/interop.md). Returns once both servers accept connections. A taken ``port`` moves to
     the next free one, like viser's; :class:`PortsTaken` when none of them is free.
+
+    Access (:mod:`app.access`): only this server's Host names (and ``allow_hosts``) and its own
+    origin (and ``allow_origins``); with ``token``, every API and WebSocket call must present
+    it, and viser listens on loopback only. Binding a non-loopback ``host`` without a token
+    generates one (``RunningServer.token``; ``pointbot serve`` prints it).
     """
+    token = resolve_token(host, token)
+    policy = AccessPolicy.for_server(
+        host, token=token, allow_hosts=allow_hosts, allow_origins=allow_origins
+    )
     api, runtime = build_app(
-        config, source, robot=robot, file=file, realtime=realtime, recordings_dir=recordings_dir
+        config,
+        source,
+        robot=robot,
+        file=file,
+        realtime=realtime,
+        recordings_dir=recordings_dir,
+        policy=policy,
     )
     sock = bind_api_socket(host, port)
     bound_port = sock.getsockname()[1]
-    running = RunningServer(api, runtime, host, bound_port, None)
+    running = RunningServer(api, runtime, host, bound_port, None, token=policy.token)
     try:
         if viser_port is not None:
             import viser
 
             from app.scene.view import SceneView
 
-            running.viser = viser.ViserServer(host=host, port=viser_port, verbose=False)
+            running.viser_host = viser_host(host, policy)
+            running.viser = viser.ViserServer(
+                host=running.viser_host, port=viser_port, verbose=False
+            )
             running.viser_port = running.viser.get_port()
+            guard_viser(running.viser, policy)
             running.scene = SceneView(running.viser, runtime)
             api.state.scene_stats = running.scene.stats
         api.state.viser_url = running.viser_url
@@ -206,15 +237,7 @@ def start_server(
         runtime.start()
         if running.scene is not None:
             running.scene.start()
-        server = uvicorn.Server(
-            uvicorn.Config(
-                api,
-                log_level="warning",
-                lifespan="off",
-                timeout_graceful_shutdown=1,
-                ws_max_size=8 * 1024 * 1024,
-            )
-        )
+        server = uvicorn.Server(uvicorn_config(api))
         running._uvicorn = server
         running._thread = threading.Thread(
             target=server.run, kwargs={"sockets": [sock]}, name="pointbot-uvicorn", daemon=True
@@ -251,20 +274,21 @@ def bind_api_socket(host: str, port: int, tries: int = PORT_TRIES) -> socket.soc
     A second ``pointbot serve`` thus starts beside the first instead of failing, as viser does
     for its own port; the CLI prints the port it got.
     """
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
     candidates = [0] if port == 0 else range(port, min(port + tries, 65536))
     last: OSError | None = None
     for candidate in candidates:
-        sock = socket.socket(family, socket.SOCK_STREAM)
-        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
-            sock.bind((host, candidate))
+            sock = listening_socket(host, candidate)  # TCP_NODELAY on accepted connections
+        except OSError as error:
+            last = error
+            if error.errno not in (errno.EADDRINUSE, errno.EACCES):
+                break  # e.g. an address not on this machine: the next port will not help
+            continue
+        try:
             sock.listen(2048)  # a port can be bound (SO_REUSEADDR) yet already listened on
         except OSError as error:
             sock.close()
             last = error
-            if error.errno not in (errno.EADDRINUSE, errno.EACCES):
-                break  # e.g. an address not on this machine: the next port will not help
             continue
         return sock
     span = f"{port}" if port == 0 or tries == 1 else f"{port}-{port + tries - 1}"

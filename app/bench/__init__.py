@@ -22,9 +22,13 @@ BENCHMARKS: dict[str, str] = {
     "camera": "app.bench.camera:bench_camera",
     "fanout": "app.bench.fanout:bench_fanout",
     "cli": "app.bench.cli:bench_cli",
+    "keepalive": "app.bench.keepalive:bench_keepalive",
+    "soak": "app.bench.soak:bench_soak",
 }
+#: Benchmarks left out of a plain ``pointbot bench`` (they run for minutes): ask with --only.
+ON_REQUEST = frozenset({"soak"})
 
 
-def load(key: str) -> Callable[[], dict[str, Any]]:
+def load(key: str) -> Callable[..., dict[str, Any]]:
     module_name, _, function = BENCHMARKS[key].partition(":")
     return getattr(importlib.import_module(module_name), function)

@@ -13,7 +13,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from app.bench import BENCHMARKS, load
+from app.bench import BENCHMARKS, ON_REQUEST, load
 from app.bench.goals import FIGURE_GOALS, check_goals
 
 
@@ -27,19 +27,23 @@ def bench(
         list[str] | None,
         typer.Option("--only", help=f"Run only these benchmarks: {', '.join(BENCHMARKS)}."),
     ] = None,
+    minutes: Annotated[
+        float, typer.Option("--minutes", min=0.1, help="How long the soak benchmark runs.")
+    ] = 1.0,
 ) -> None:
     """Runs the benchmarks one after another and prints each figure against its target.
 
     Progress goes to stderr; the table (or, with --json, one JSON object) to stdout. Targets
-    that compare two figures use figures of this one run: the machine's load moves both.
+    that compare two figures use figures of this one run: the machine's load moves both. The
+    soak benchmark runs only when asked for (--only soak).
     """
-    keys = only or list(BENCHMARKS)
+    keys = only or [k for k in BENCHMARKS if k not in ON_REQUEST]
     unknown = [k for k in keys if k not in BENCHMARKS]
     if unknown:
         raise typer.BadParameter(
             f"unknown benchmark(s) {unknown}; known: {list(BENCHMARKS)}", param_hint="--only"
         )
-    results = run_benchmarks(keys, Console(stderr=True))
+    results = run_benchmarks(keys, Console(stderr=True), minutes)
     results["goals"] = check_goals(results)
     results["machine"] = _machine()
     if as_json:
@@ -48,7 +52,7 @@ def bench(
     Console().print(results_table(keys, results))
 
 
-def run_benchmarks(keys: list[str], err: Console) -> dict[str, Any]:
+def run_benchmarks(keys: list[str], err: Console, minutes: float = 1.0) -> dict[str, Any]:
     """Runs ``keys`` in order with a progress bar on ``err``; one line per finished benchmark."""
     results: dict[str, Any] = {}
     columns = (
@@ -62,7 +66,8 @@ def run_benchmarks(keys: list[str], err: Console) -> dict[str, Any]:
         for key in keys:
             progress.update(task, description=key)
             started = time.perf_counter()
-            results[key] = load(key)()
+            run = load(key)
+            results[key] = run(minutes=minutes) if key == "soak" else run()
             progress.console.print(f"bench {key}: done in {time.perf_counter() - started:.1f} s")
             progress.advance(task)
     return results

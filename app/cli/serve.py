@@ -67,6 +67,24 @@ def serve(
         ),
     ] = None,
     view: Annotated[bool, typer.Option("--view/--no-view", help="Serve the viser 3D view.")] = True,
+    token: Annotated[
+        str | None,
+        typer.Option(
+            "--token",
+            envvar="POINTBOT_TOKEN",
+            help="Every API and WebSocket call must present it (Authorization: Bearer, or "
+            "?token=); the 3D view then listens on 127.0.0.1 only. Generated and printed when "
+            "--host is not a loopback address.",
+        ),
+    ] = None,
+    allow_hosts: Annotated[
+        list[str] | None,
+        typer.Option("--allow-host", help="A further Host name the API answers to ('*': any)."),
+    ] = None,
+    allow_origins: Annotated[
+        list[str] | None,
+        typer.Option("--allow-origin", help="A web origin (http://host:port) allowed to call."),
+    ] = None,
 ) -> None:
     """Runs the live app until Ctrl-C or SIGTERM; prints the URLs of the API and the 3D view."""
     from app.server import PortsTaken, start_server
@@ -92,6 +110,9 @@ def serve(
             viser_port=viser_port if view else None,
             publish=publish or (),
             recordings_dir=recordings,
+            token=token,
+            allow_hosts=allow_hosts or (),
+            allow_origins=allow_origins or (),
         )
     except PortsTaken as error:
         fail(str(error), "stop the other server, or pass --port with a free port", code=1)
@@ -117,6 +138,9 @@ def serve(
     for publisher in server.publishers:
         status = publisher.status()
         print(f"pointbot {source}: zenoh                 {status['endpoint']}", flush=True)
+    if server.token is not None:
+        print(f"pointbot {source}: token                 {server.token}", flush=True)
+        print(f"pointbot {source}: landing page          {server.api_url}/?token={server.token}")
     print(
         "Ctrl-C stops. (This terminal stays busy: run other commands in a second one.)", flush=True
     )

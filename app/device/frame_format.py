@@ -20,7 +20,6 @@ Every error is a :class:`FrameFormatError` whose message names where (line, body
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
@@ -29,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from app.device import json_limits
 from app.device.frame_fast import fast_body, fast_frame, fast_line
 from app.device.frame_limits import (
     MAX_ABS_COORD_M,
@@ -43,7 +43,7 @@ from app.device.joint_sets import (
     target_index,
     to_kinect_v2_space,
 )
-from app.jsonio import dumps, loads
+from app.jsonio import dumps
 from app.pipeline.skeleton import JOINT_NAMES, NUM_JOINTS, TRACKED, Body, Frame
 
 FORMAT_NAME = "pointbot-frames"
@@ -105,14 +105,14 @@ def parse_header(obj: Any, where: str = "header") -> Header:
     return Header(joint_set=joint_set, units=units, version=version)
 
 
-def decode_json(text: str | bytes, where: str) -> Any:
-    """Decodes one JSON document, with the size limit and a located error."""
-    if len(text) > MAX_LINE_BYTES:
-        raise FrameFormatError(where, f"line is {len(text)} bytes, over the {MAX_LINE_BYTES} limit")
+def decode_json(text: str | bytes, where: str, max_bytes: int | None = MAX_LINE_BYTES) -> Any:
+    """Decodes one JSON document, with the size and nesting limits and a located error."""
+    if max_bytes is not None and len(text) > max_bytes:
+        raise FrameFormatError(where, f"line is {len(text)} bytes, over the {max_bytes} limit")
     try:
-        return loads(text)
-    except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise FrameFormatError(where, f"malformed JSON: {error}") from None
+        return json_limits.loads(text)
+    except json_limits.JsonLimitError as error:
+        raise FrameFormatError(where, str(error)) from None
 
 
 def parse_frame_line(

@@ -59,14 +59,20 @@ def read_recording(
 
 
 def _explained(path: str | Path, frames: Iterator[Frame]) -> Iterator[Frame]:
+    delivered = False
     try:
-        yield from frames
+        for frame in frames:
+            delivered = True
+            yield frame
     except UnicodeDecodeError as error:
-        raise FrameFormatError(
-            str(path),
-            f"not a text recording (byte 0x{error.object[error.start]:02x} is not UTF-8); "
-            "expected pointbot JSONL frames, an MCAP recording or an NTU RGB+D .skeleton file",
-        ) from None
+        raise _not_text(path, error.object[error.start]) from None
+    except FrameFormatError:
+        # JSONL is read as bytes, so a binary file fails as a malformed first line: say what
+        # it is instead (a text recording with one bad line later keeps its located error).
+        byte = None if delivered else _first_non_utf8_byte(path)
+        if byte is not None:
+            raise _not_text(path, byte) from None
+        raise
     except FileNotFoundError:
         raise FrameFormatError(
             str(path),
@@ -80,3 +86,26 @@ def _explained(path: str | Path, frames: Iterator[Frame]) -> Iterator[Frame]:
         raise FrameFormatError(str(path), "permission denied; check the file's mode") from None
     except OSError as error:
         raise FrameFormatError(str(path), f"cannot read: {error.strerror or error}") from None
+
+
+def _not_text(path: str | Path, byte: int) -> FrameFormatError:
+    return FrameFormatError(
+        str(path),
+        f"not a text recording (byte 0x{byte:02x} is not UTF-8); "
+        "expected pointbot JSONL frames, an MCAP recording or an NTU RGB+D .skeleton file",
+    )
+
+
+def _first_non_utf8_byte(path: str | Path, limit: int = 65536) -> int | None:
+    """The first byte of the file's head that is not UTF-8, or None (text, or unreadable)."""
+    try:
+        with open(path, "rb") as handle:
+            head = handle.read(limit)
+    except OSError:
+        return None
+    try:
+        head.decode("utf-8")
+    except UnicodeDecodeError as error:
+        if error.reason != "unexpected end of data":  # a character cut by the read limit
+            return head[error.start]
+    return None

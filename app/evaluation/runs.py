@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, get_args
 
-from app.config import PRESETS, PointbotConfig, RayMethod, preset_config
+from app.config import PRESETS, PointbotConfig, preset_config
+from app.detection_config import RayMethod
 from app.evaluation.protocol import (
     Progress,
     RenderedTrial,

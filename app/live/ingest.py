@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any, Protocol, runtime_checkable
 
 from app.device.frame_format import FrameFormatError, Header
+from app.device.ingest import Producer
 from app.pipeline.skeleton import Frame
 
 IngestError = FrameFormatError
@@ -19,8 +20,16 @@ IngestError = FrameFormatError
 class IngestTarget(Protocol):
     """A source frames can be pushed into (:class:`~app.device.ingest.IngestSource`)."""
 
-    def submit_obj(self, obj: Any, where: str = "frame", header: Header | None = None) -> Frame:
-        """Validates and queues one decoded frame; raises FrameFormatError (what and where)."""
+    def submit_obj(
+        self,
+        obj: Any,
+        where: str = "frame",
+        header: Header | None = None,
+        producer: Producer | None = None,
+    ) -> Frame:
+        """Validates and queues one decoded frame; raises FrameFormatError (what and where).
+
+        ``producer`` says who sent it (its clock and body-id prefix; None: the unnamed one)."""
         ...
 
 
@@ -29,7 +38,14 @@ def supports_ingest(source: object) -> bool:
 
 
 def submit_obj(
-    source: IngestTarget, obj: Any, where: str = "frame", header: Header | None = None
+    source: IngestTarget,
+    obj: Any,
+    where: str = "frame",
+    header: Header | None = None,
+    producer: Producer | None = None,
 ) -> float:
-    """Validates and queues one decoded frame object; returns its ``t``."""
-    return float(source.submit_obj(obj, where, header).t)
+    """Validates and queues one decoded frame object; returns its ``t`` (the producer's own).
+
+    ``producer`` selects the time base and the body-id prefix (:mod:`app.device.ingest`).
+    """
+    return float(source.submit_obj(obj, where, header, producer).t)

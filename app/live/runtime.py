@@ -29,12 +29,17 @@ from app.config import PRESETS, PointbotConfig
 from app.device.source import EndOfStream, FrameSource
 from app.live.bus import EventBus, EventRecord
 from app.live.protocols import FrameSink, RobotLink
-from app.live.recording import RecordingManager
+from app.live.recording import RecordingManager, recording_failed_event
 from app.live.stats import InputErrors, Stats
-from app.pipeline.events import ConfigChanged, RobotPaused, RobotResumed
+from app.pipeline.events import (
+    ConfigChanged,
+    RobotPaused,
+    RobotResumed,
+)
 from app.pipeline.recognizer import Recognizer, RecognizerState
 from app.pipeline.skeleton import Frame
 from app.robot_sim.state import RobotState
+from app.stall_watchdog import StallWatchdog
 
 __all__ = [
     "EventBus",
@@ -116,6 +121,8 @@ class Runtime:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._last_t = -math.inf
+        self.watchdog = StallWatchdog(lambda: self.config.source.stall_timeout_s)
+        """The dead-man rule: a silent source ends the gesture and stops the robot."""
         self.recordings = recordings or RecordingManager(recordings_dir)
         self._sinks: tuple[FrameSink, ...] = (self.recordings, *sinks)
 
@@ -163,8 +170,8 @@ class Runtime:
             patch = dict(patch)
             preset = patch.pop("preset", None)
             base = current
-            if preset in PRESETS:
-                base = current.with_preset(preset)
+            if isinstance(preset, str) and preset in PRESETS:  # (a list is unhashable)
+                base = current.with_preset(preset)  # type: ignore[arg-type]
             elif preset is not None:
                 patch["preset"] = preset  # "custom" or invalid: let validation judge
             new = base.patched(patch)
@@ -259,6 +266,7 @@ class Runtime:
             self._recognizer.reset()
             self.stats.restarts += 1
         self._last_t = frame.t
+        self.watchdog.frame_seen()
         started = time.perf_counter()
         events = self._recognizer.process(frame)
         elapsed = time.perf_counter() - started
@@ -275,13 +283,33 @@ class Runtime:
             try:
                 sink.write(frame)
             except Exception as error:  # a full disk must not stop the pipeline
-                log.exception("recording failed")
-                self.input_errors.count("recording", str(error))
-                with contextlib.suppress(Exception):
-                    sink.stop()
+                self._sink_failed(sink, error, frame)
         snapshot = self._publish_snapshot(frame)
         for hook in self._frame_hooks:
             hook(snapshot)
+        return published
+
+    def _sink_failed(self, sink: FrameSink, error: Exception, frame: Frame) -> None:
+        """Stops a failed sink and says so: counted, and ``recording_failed`` on the bus."""
+        event = recording_failed_event(sink, error, frame.t)
+        self.input_errors.count("recording", event.message)
+        with contextlib.suppress(Exception):
+            sink.stop()
+        self.bus.publish(event)
+
+    def source_stalled(self) -> list[EventRecord]:
+        """The dead-man rule, on the loop thread: ends the operator's gesture
+        (``pointing_ended``, reason ``source_stalled``), loses tracking, stops the robot."""
+        events = self._recognizer.source_stalled("source_stalled")
+        published = [self.bus.publish(e) for e in events]
+        last = self._snapshot.frame
+        if self.robot is not None:
+            try:
+                # The stop applies at once (a zero step): the robot must not wait for a frame.
+                self.robot.handle(events, Frame(last.t if last is not None else 0.0))
+            except Exception as error:
+                self._loop_error(error)
+        self._publish_snapshot(Frame(last.t) if last is not None else None)
         return published
 
     def _publish_snapshot(self, frame: Frame | None) -> Snapshot:
@@ -317,13 +345,17 @@ class Runtime:
             try:
                 self._apply_pending()
                 try:
-                    frame = self.source.read(0.1)
+                    frame = self.source.read(self.watchdog.read_timeout())
                 except EndOfStream:  # a finite source is done: keep serving what it showed
                     self.stats.finished = True
-                    self._stop.wait(0.1)
+                    if self.watchdog.check():
+                        self.source_stalled()
+                    self._stop.wait(self.watchdog.read_timeout())
                     continue
                 if frame is None:
                     self.stats.stalled()
+                    if self.watchdog.check():
+                        self.source_stalled()
                     continue
                 self.process_frame(frame)
             except Exception as error:  # one bad frame must never end the loop

@@ -28,6 +28,7 @@ EndReason = Literal[
     "implausible_body",
     "body_lost",
     "end_of_stream",
+    "source_stalled",
 ]
 Vector3 = tuple[float, float, float]
 
@@ -251,6 +252,17 @@ class ConfigChanged(WireModel):
     patch: dict[str, Any] = field(default_factory=dict)
 
 
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RecordingFailed(WireModel):
+    """A recording ended because a write failed (a full disk); the file keeps ``frames``."""
+
+    type: Literal["recording_failed"] = "recording_failed"
+    t: float | None
+    path: str | None = None
+    frames: int = 0
+    message: str = ""
+
+
 RecognizerEvent = PointingStarted | PointingUpdated | PointingEnded | OperatorChanged | TrackingLost
 """What :meth:`~app.pipeline.recognizer.Recognizer.process` returns."""
 
@@ -265,6 +277,7 @@ Event = (
     | ConfigChanged
     | SensorStalled
     | SensorResumed
+    | RecordingFailed
 )
 """Every event on the server's bus."""
 
@@ -283,6 +296,7 @@ EVENT_CLASSES: tuple[type[WireModel], ...] = (
     ConfigChanged,
     SensorStalled,
     SensorResumed,
+    RecordingFailed,
 )
 
 EVENT_TYPES: tuple[str, ...] = tuple(
@@ -347,6 +361,7 @@ __all__ = [
     "PointingUpdated",
     "Ray",
     "RecognizerEvent",
+    "RecordingFailed",
     "RobotNotice",
     "RobotPaused",
     "RobotReset",

@@ -19,13 +19,12 @@ from typing import Any
 
 import viser
 
-from app.live.bus import EventRecord
 from app.live.runtime import Runtime, Snapshot
-from app.pipeline.events import ConfigChanged, OperatorChanged, PointingEnded, PointingEvent
 from app.scene.bindings import ConfigBindings, checkbox, dropdown, slider
 from app.scene.camera import PRESETS
 from app.scene.describe import body_state, featured_body, in_view
 from app.scene.gui_pointing import add_criterion_controls, add_sensor_controls
+from app.scene.markdown_text import event_line, md_text
 from app.scene.source_controls import build_source_folder
 from app.scene.source_info import source_summary
 
@@ -151,8 +150,8 @@ class PointbotGui:
         self._last_status = now
         rt = self.runtime
         rec = snapshot.recognizer
-        operator = rec.operator_id or "none"
-        state = body_state(featured_body(rec))
+        operator = md_text(rec.operator_id) if rec.operator_id else "none"
+        state = md_text(body_state(featured_body(rec)))
         if rec.gesture is not None:
             state += f" · speed {rec.gesture.speed:.2f} px/s"
         counts = in_view(rec, noise_ids)
@@ -191,12 +190,12 @@ class PointbotGui:
 
         if rt.bus.last_id != self._log_id:
             self._log_id = rt.bus.last_id
-            lines = [_event_line(e) for e in reversed(rt.bus.latest(10))]
+            lines = [event_line(e) for e in reversed(rt.bus.latest(10))]
             self.log.content = "  \n".join(lines) if lines else "no events yet"
 
         status = rt.recordings.status()
         rec_text = (
-            f"recording {status['path']} · {status['frames']} frames"
+            f"recording {md_text(status['path'])} · {status['frames']} frames"
             if status["recording"]
             else "not recording"
         )
@@ -219,19 +218,3 @@ class PointbotGui:
             info = source_summary(rt.source_name, source_status)
         if info != self.source_info.content:
             self.source_info.content = info
-
-
-def _event_line(record: EventRecord) -> str:
-    event = record.event
-    t = event.t
-    when = f"{t:7.2f}" if isinstance(t, float) and math.isfinite(t) else "      –"
-    extra = ""
-    if isinstance(event, PointingEvent):
-        extra = f" {event.body_id} {event.compass} {event.heading_deg:.0f}°"
-        if isinstance(event, PointingEnded):
-            extra += f" ({event.reason})"
-    elif isinstance(event, OperatorChanged):
-        extra = f" → {event.body_id}"
-    elif isinstance(event, ConfigChanged):
-        extra = f" ({event.origin})"
-    return f"`#{record.id} {when}` {event.type}{extra}"

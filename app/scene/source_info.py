@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from app.device.source import SourceStatus
+from app.scene.markdown_text import md_text
 
 
 def source_summary(name: str, status: SourceStatus) -> str:
@@ -22,12 +23,12 @@ def source_summary(name: str, status: SourceStatus) -> str:
         text += f"  \n{camera_summary(camera, status.frames_dropped)}"
     if detail:
         shown = ", ".join(
-            f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
+            f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {md_text(v)}"
             for k, v in list(detail.items())[:4]
         )
         text += f"  \n{shown}"
     if camera is not None and status.last_error and not status.connected:
-        text += f"  \n⚠ {status.last_error}"
+        text += f"  \n⚠ {md_text(status.last_error)}"
     return text
 
 

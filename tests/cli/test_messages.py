@@ -29,7 +29,7 @@ def _command_paths(command: Any, prefix: tuple[str, ...] = ()) -> list[tuple[str
     if hasattr(command, "list_commands"):  # a group (typer may bundle its own click)
         context = type(click.Context(command))(command)
         for name in command.list_commands(context):
-            sub = command.get_command(context, name)
+            _, sub, _ = command.resolve_command(context, [name])  # loads a lazy command
             assert sub is not None
             paths += _command_paths(sub, (*prefix, name))
     return paths
@@ -83,7 +83,7 @@ def test_detect_binary_file_names_it(tmp_path: Path) -> None:
     result = _detect(str(binary))
     assert result.returncode == 2
     assert f"{binary}: not a text recording (byte 0x89 is not UTF-8)" in result.stderr
-    assert "pointbot JSONL frames or an NTU RGB+D .skeleton file" in result.stderr
+    assert "pointbot JSONL frames, an MCAP recording or an NTU RGB+D .skeleton file" in result.stderr
     assert "pointbot detect (preset" not in result.stderr
 
 
