@@ -16,7 +16,7 @@ import urllib.error
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 from urllib.parse import urlparse
 
 import typer
@@ -25,9 +25,8 @@ from rich.markup import escape
 
 from app.cli.errors import connection_fix, fail, require_recording
 from app.cli.options import ConfigOption, SetOption, build_config
-from app.config import PointbotConfig
+from app.cli.recorders import open_recorder
 from app.device.frame_format import FrameFormatError, encode_frame
-from app.device.recorder import FrameRecorder
 from app.device.recordings import RecordingFormat, read_recording
 from app.device.registry import common_options, open_source, resolve
 from app.device.source import EndOfStream
@@ -181,45 +180,6 @@ def convert(
         err.print(f"{path} -> {target}: {recorder.frames} frames")
     if failed:
         raise typer.Exit(2)
-
-
-def open_recorder(
-    path: Path, fsync_interval_s: float | None = 1.0, config: PointbotConfig | None = None
-) -> Any:
-    """A frame recorder by suffix: MCAP (frames, the events the recognizer finds with
-    ``config``, incl. its sensor pose, and the ROS 2 pointing messages) or JSONL."""
-    if path.suffix.lower() == ".mcap":
-        from app.device.mcap_recording import McapRecorder
-        from app.pipeline.recognizer import Recognizer
-
-        return AnnotatedRecorder(McapRecorder(path), Recognizer(config))
-    return FrameRecorder(path, fsync_interval_s=fsync_interval_s)
-
-
-class AnnotatedRecorder:
-    """An MCAP recorder that also writes the events the recognizer finds in the frames."""
-
-    def __init__(self, recorder: Any, recognizer: Any) -> None:
-        self.recorder = recorder
-        self.recognizer = recognizer
-
-    @property
-    def frames(self) -> int:
-        return self.recorder.frames
-
-    def write(self, frame: Frame) -> None:
-        self.recorder.write(frame)
-        for event in self.recognizer.process(frame):
-            self.recorder.write_event(event)
-
-    def __enter__(self) -> AnnotatedRecorder:
-        return self
-
-    def __exit__(self, *_: object) -> None:
-        # A recording that ends mid-gesture closes it, as ``detect`` does on the same file.
-        for event in self.recognizer.finish():
-            self.recorder.write_event(event)
-        self.recorder.close()
 
 
 def _warn(message: str) -> None:

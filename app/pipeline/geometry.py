@@ -60,6 +60,15 @@ def angle_between_deg(a: tuple[float, float], b: tuple[float, float]) -> float:
     return math.degrees(math.acos(dot))
 
 
+def spread_from_mean_deg(sum_x: float, sum_z: float, direction: tuple[float, float]) -> float:
+    """Angle (deg) between ``direction`` and the mean of the directions summed in ``sum_x, sum_z``
+    (180 when they cancel out): how far a held arm has wandered from where it pointed so far."""
+    norm = math.hypot(sum_x, sum_z)
+    if norm == 0.0:
+        return 180.0
+    return angle_between_deg((sum_x / norm, sum_z / norm), direction)
+
+
 def heading_difference_deg(a: float, b: float) -> float:
     """Unsigned smallest difference between two headings, in [0, 180]."""
     return abs((a - b + 180.0) % 360.0 - 180.0)

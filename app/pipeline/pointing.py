@@ -29,6 +29,7 @@ from app.pipeline.geometry import (
     heading_deg,
     heading_difference_deg,
     speed_from_height,
+    spread_from_mean_deg,
 )
 from app.pipeline.skeleton import NOT_TRACKED
 
@@ -218,7 +219,10 @@ class PointingDetector:
             else:
                 hold.sum_x += direction[0]
                 hold.sum_z += direction[1]
-                if det.check_spread and self._spread_deg(hold, direction) > det.max_spread_deg:
+                if (
+                    det.check_spread
+                    and spread_from_mean_deg(hold.sum_x, hold.sum_z, direction) > det.max_spread_deg
+                ):
                     hold.start(t, direction)
             # Both arms out in parallel (pushing) or a hand touching someone (a handshake) vetoes
             # the start; a brief veto, such as the other hand passing through a pushing-like pose
@@ -394,10 +398,3 @@ class PointingDetector:
             )
             hold.rose = straightness is not None and straightness >= det.rise_min_extension
         return hold.rose
-
-    @staticmethod
-    def _spread_deg(hold: _ArmHold, direction: tuple[float, float]) -> float:
-        norm = math.hypot(hold.sum_x, hold.sum_z)
-        if norm == 0.0:
-            return 180.0
-        return angle_between_deg((hold.sum_x / norm, hold.sum_z / norm), direction)

@@ -27,35 +27,26 @@ gives the same events.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from app.config import PointbotConfig
-from app.pipeline.arm import may_point
-from app.pipeline.contacts import hands_touching
 from app.pipeline.events import (
     OperatorChanged,
-    PointingEnded,
-    PointingGesture,
-    PointingStarted,
-    PointingUpdated,
-    Ray,
     RecognizerEvent,
     TrackingLost,
 )
+from app.pipeline.gesture_events import gesture_view, pointing_event
 from app.pipeline.leveling import Leveler, TiltEstimator, spine_of
 from app.pipeline.map_frame import SensorPose, map_fields
 from app.pipeline.one_euro import OneEuroFilter, filter_together
 from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
-from app.pipeline.pointing import Gesture, PointingDetector, Side, Transition
-from app.pipeline.skeleton import Body, Frame, Joint
+from app.pipeline.pointing import Side, Transition
+from app.pipeline.skeleton import Body, Frame
+from app.pipeline.track import BodyTrack, touching_hands
+from app.pipeline.views import BodyView, RecognizerState
 
 Event = RecognizerEvent
-_HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
-    ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
-    ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
-)
 EVENT_TYPES: tuple[str, ...] = (
     "pointing_started",
     "pointing_updated",
@@ -64,52 +55,6 @@ EVENT_TYPES: tuple[str, ...] = (
     "tracking_lost",
 )
 """The ``type`` of every event the recognizer emits."""
-
-
-@dataclass(slots=True)
-class BodyTrack:
-    """What the recognizer remembers of one body id between frames."""
-
-    id: str
-    first_seen_t: float
-    last_seen_t: float
-    detector: PointingDetector = field(default_factory=PointingDetector)
-    filter: OneEuroFilter | None = None
-    joints: np.ndarray | None = None
-    """The joints the detector saw last (filtered when the filter is on)."""
-    tracking: np.ndarray | None = None
-    rows: list[list[float]] = field(default_factory=list)
-    """``joints`` as Python lists, for the detector's scalar arithmetic."""
-    states: list[int] = field(default_factory=list)
-    rejected: str | None = None
-    """Why the skeleton is not a plausible person (``None``: it is)."""
-    lost_reported: bool = False
-
-
-@dataclass(frozen=True, slots=True)
-class BodyView:
-    """A read-only snapshot of one body for views (the viser scene, ``GET /api/state``)."""
-
-    id: str
-    joints: np.ndarray
-    tracking: np.ndarray
-    rejected: str | None
-    is_operator: bool
-    phase: str
-    hold_progress: float
-    shoulder_y: dict[str, float]
-    gesture: PointingGesture | None
-    stale: bool
-    """True when this body was not in the latest frame (kept during the lost timeout)."""
-
-
-@dataclass(frozen=True, slots=True)
-class RecognizerState:
-    t: float | None
-    operator_id: str | None
-    bodies: tuple[BodyView, ...]
-    gesture: PointingGesture | None
-    """The operator's live gesture (with its ``body_id``), or ``None``."""
 
 
 class Recognizer:
@@ -168,7 +113,7 @@ class Recognizer:
         for track in self._tracks.values():
             ended = track.detector.end("end_of_stream")
             if ended is not None and track.id == self._operator:
-                events.append(_pointing_event(ended, track.id, end_t))
+                events.append(pointing_event(ended, track.id, end_t))
         return events
 
     def process(self, frame: Frame) -> list[Event]:
@@ -197,7 +142,7 @@ class Recognizer:
         if self._operator is not None:
             transition = transitions.get(self._operator)
             if transition is not None:
-                events.append(_pointing_event(transition, self._operator, t))
+                events.append(pointing_event(transition, self._operator, t))
         else:
             self._elect(t, frame, events)
         if events:
@@ -225,36 +170,18 @@ class Recognizer:
     def state(self) -> RecognizerState:
         """A snapshot for views; computed on demand, so it costs nothing when nobody looks."""
         config = self._config
-        views = []
-        for track in self._tracks.values():
-            if track.joints is None or track.tracking is None:
-                continue
-            detector = track.detector
-            views.append(
-                BodyView(
-                    id=track.id,
-                    joints=track.joints,
-                    tracking=track.tracking,
-                    rejected=track.rejected,
-                    is_operator=track.id == self._operator,
-                    phase=detector.phase,
-                    hold_progress=detector.hold_progress(
-                        track.last_seen_t, config.detection.hold_s
-                    ),
-                    shoulder_y={s: r.shoulder_y for s, r in detector.readings.items()},
-                    gesture=(
-                        _gesture_view(detector.gesture) if detector.gesture is not None else None
-                    ),
-                    stale=track.last_seen_t != self._t,
-                )
-            )
+        views = [
+            track.view(track.id == self._operator, self._t, config.detection.hold_s)
+            for track in self._tracks.values()
+            if track.joints is not None and track.tracking is not None
+        ]
         operator = self._tracks.get(self._operator) if self._operator else None
         gesture = operator.detector.gesture if operator is not None else None
         return RecognizerState(
             t=self._t,
             operator_id=self._operator,
             bodies=tuple(views),
-            gesture=(_gesture_view(gesture, self._operator) if gesture is not None else None),
+            gesture=(gesture_view(gesture, self._operator) if gesture is not None else None),
         )
 
     def _observe(self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float) -> None:
@@ -339,31 +266,7 @@ class Recognizer:
         det = self._config.detection
         if len(tracks) < 2 or not det.reject_contact:
             return {}
-        people = [tr for tr in tracks if tr.rejected is None and tr.joints is not None]
-        if len(people) < 2:
-            return {}
-        # Only a hand near shoulder height can start a gesture; most frames have none.
-        candidates: list[tuple[int, Side, int]] = [
-            (i, side, hand)
-            for i, tr in enumerate(people)
-            for side, hand, shoulder in _HAND_SHOULDER
-            if may_point(tr.rows[hand], tr.rows[shoulder], det)
-        ]
-        if not candidates:
-            return {}
-        # Everyone plausible (the usual case): the frame's joints are already stacked.
-        everyone = len(people) == len(tracks)
-        hits = hands_touching(
-            self._joints if everyone else [tr.joints for tr in people if tr.joints is not None],
-            [i for i, _, _ in candidates],
-            [hand for _, _, hand in candidates],
-            det.contact_distance_m,
-        )
-        contacts: dict[str, set[Side]] = {}
-        for (i, side, _), hit in zip(candidates, hits, strict=True):
-            if hit:
-                contacts.setdefault(people[i].id, set()).add(side)
-        return {body_id: frozenset(sides) for body_id, sides in contacts.items()}
+        return touching_hands(tracks, self._joints, det)
 
     def _tune(self, one_euro: OneEuroFilter) -> None:
         f = self._config.filter
@@ -387,7 +290,7 @@ class Recognizer:
                 ended = track.detector.end("body_lost")
                 if is_operator:
                     if ended is not None:
-                        events.append(_pointing_event(ended, track.id, t))
+                        events.append(pointing_event(ended, track.id, t))
                     events.append(TrackingLost(t=t, body_id=track.id, reason="body_lost"))
             if unseen > max(timeout, grace):
                 del self._tracks[track.id]
@@ -409,7 +312,7 @@ class Recognizer:
         if operator is not None:
             ended = operator.detector.end(reason)
             if ended is not None:
-                events.append(_pointing_event(ended, operator.id, t))
+                events.append(pointing_event(ended, operator.id, t))
             if not operator.lost_reported:
                 events.append(TrackingLost(t=t, body_id=operator.id, reason=reason))
         if self._operator is not None:
@@ -450,63 +353,8 @@ class Recognizer:
                 continue
             previous, self._operator = self._operator, body.id
             events.append(OperatorChanged(t=t, body_id=body.id, previous=previous))
-            events.append(_pointing_event(Transition("started", gesture), body.id, t))
+            events.append(pointing_event(Transition("started", gesture), body.id, t))
             return
-
-
-def _ray(gesture: Gesture) -> Ray:
-    origin, ray = gesture.ray_origin, gesture.ray_direction
-    return Ray(
-        origin=(float(origin[0]), float(origin[1]), float(origin[2])),
-        direction=(float(ray[0]), float(ray[1]), float(ray[2])),
-    )
-
-
-def _gesture_view(gesture: Gesture, body_id: str | None = None) -> PointingGesture:
-    return PointingGesture(
-        body_id=body_id,
-        arm=gesture.arm,
-        direction=(gesture.direction[0], gesture.direction[1]),
-        heading_deg=gesture.heading_deg,
-        compass=gesture.compass,
-        speed=gesture.speed,
-        detection_s=gesture.detection_s,
-        elevation_deg=gesture.elevation_deg,
-        ray=_ray(gesture),
-    )
-
-
-def _pointing_event(transition: Transition, body_id: str, t: float) -> Event:
-    g = transition.gesture
-    direction = (g.direction[0], g.direction[1])
-    if transition.kind == "ended":
-        return PointingEnded(
-            t=t,
-            body_id=body_id,
-            arm=g.arm,
-            direction=direction,
-            heading_deg=g.heading_deg,
-            compass=g.compass,
-            speed=g.speed,
-            detection_s=g.detection_s,
-            elevation_deg=g.elevation_deg,
-            ray=_ray(g),
-            reason=transition.reason,
-            duration_s=t - g.started_t,
-        )
-    kind = PointingStarted if transition.kind == "started" else PointingUpdated
-    return kind(
-        t=t,
-        body_id=body_id,
-        arm=g.arm,
-        direction=direction,
-        heading_deg=g.heading_deg,
-        compass=g.compass,
-        speed=g.speed,
-        detection_s=g.detection_s,
-        elevation_deg=g.elevation_deg,
-        ray=_ray(g),
-    )
 
 
 __all__ = [

@@ -83,7 +83,8 @@ def test_detect_binary_file_names_it(tmp_path: Path) -> None:
     result = _detect(str(binary))
     assert result.returncode == 2
     assert f"{binary}: not a text recording (byte 0x89 is not UTF-8)" in result.stderr
-    assert "pointbot JSONL frames, an MCAP recording or an NTU RGB+D .skeleton file" in result.stderr
+    expected = "pointbot JSONL frames, an MCAP recording or an NTU RGB+D .skeleton file"
+    assert expected in result.stderr
     assert "pointbot detect (preset" not in result.stderr
 
 

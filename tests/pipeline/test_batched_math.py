@@ -20,6 +20,7 @@ from app.config import PointbotConfig
 from app.device.synthetic import SensorNoise
 from app.device.synthetic.scenarios import SCENARIOS, make_scenario
 from app.pipeline import recognizer as recognizer_module
+from app.pipeline import track as track_module
 from app.pipeline.one_euro import OneEuroFilter, filter_together
 from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
 from app.pipeline.recognizer import Recognizer
@@ -63,7 +64,7 @@ def _both(frames: list[Frame], config: PointbotConfig):
     batched = _replay(frames, config)
     with (
         mock.patch.object(recognizer_module, "filter_together", _one_by_one),
-        mock.patch.object(recognizer_module, "hands_touching", _hands_touching_as_before),
+        mock.patch.object(track_module, "hands_touching", _hands_touching_as_before),
         mock.patch.object(recognizer_module, "implausibilities", _each_alone),
     ):
         original = _replay(frames, config)
@@ -86,13 +87,13 @@ def test_six_people_give_identical_events_and_contacts_are_exercised() -> None:
     # Wider contact distance, so that the contact check really fires in this crowd.
     config = PointbotConfig.model_validate({"detection": {"contact_distance_m": 0.7}})
     calls: list[list[bool]] = []
-    real = recognizer_module.hands_touching
+    real = track_module.hands_touching
 
     def spy(*args):
         calls.append(real(*args))
         return calls[-1]
 
-    with mock.patch.object(recognizer_module, "hands_touching", spy):
+    with mock.patch.object(track_module, "hands_touching", spy):
         batched = _replay(frames, config)
     assert any(any(c) for c in calls) and any(not all(c) for c in calls)
     (events, trace), original = batched, _both(frames, config)[1]

@@ -1,0 +1,71 @@
+"""Turning the detector's gestures and transitions into the typed events and views of
+:mod:`app.pipeline.events` (wire field names, the ray in sensor space)."""
+
+from __future__ import annotations
+
+from app.pipeline.events import (
+    PointingEnded,
+    PointingGesture,
+    PointingStarted,
+    PointingUpdated,
+    Ray,
+    RecognizerEvent,
+)
+from app.pipeline.pointing import Gesture, Transition
+
+Event = RecognizerEvent
+
+
+def gesture_ray(gesture: Gesture) -> Ray:
+    origin, ray = gesture.ray_origin, gesture.ray_direction
+    return Ray(
+        origin=(float(origin[0]), float(origin[1]), float(origin[2])),
+        direction=(float(ray[0]), float(ray[1]), float(ray[2])),
+    )
+
+
+def gesture_view(gesture: Gesture, body_id: str | None = None) -> PointingGesture:
+    return PointingGesture(
+        body_id=body_id,
+        arm=gesture.arm,
+        direction=(gesture.direction[0], gesture.direction[1]),
+        heading_deg=gesture.heading_deg,
+        compass=gesture.compass,
+        speed=gesture.speed,
+        detection_s=gesture.detection_s,
+        elevation_deg=gesture.elevation_deg,
+        ray=gesture_ray(gesture),
+    )
+
+
+def pointing_event(transition: Transition, body_id: str, t: float) -> Event:
+    g = transition.gesture
+    direction = (g.direction[0], g.direction[1])
+    if transition.kind == "ended":
+        return PointingEnded(
+            t=t,
+            body_id=body_id,
+            arm=g.arm,
+            direction=direction,
+            heading_deg=g.heading_deg,
+            compass=g.compass,
+            speed=g.speed,
+            detection_s=g.detection_s,
+            elevation_deg=g.elevation_deg,
+            ray=gesture_ray(g),
+            reason=transition.reason,
+            duration_s=t - g.started_t,
+        )
+    kind = PointingStarted if transition.kind == "started" else PointingUpdated
+    return kind(
+        t=t,
+        body_id=body_id,
+        arm=g.arm,
+        direction=direction,
+        heading_deg=g.heading_deg,
+        compass=g.compass,
+        speed=g.speed,
+        detection_s=g.detection_s,
+        elevation_deg=g.elevation_deg,
+        ray=gesture_ray(g),
+    )

@@ -1,0 +1,98 @@
+"""What the recognizer remembers of each body between frames, and the checks across bodies.
+
+A :class:`BodyTrack` holds one body id's filter, detector and latest (levelled) joints;
+:func:`touching_hands` is the contact check between tracks (a handshake, handing something over
+is not pointing).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.detection_config import DetectionConfig
+from app.pipeline.arm import may_point
+from app.pipeline.contacts import hands_touching
+from app.pipeline.gesture_events import gesture_view
+from app.pipeline.one_euro import OneEuroFilter
+from app.pipeline.pointing import PointingDetector, Side
+from app.pipeline.skeleton import Joint
+from app.pipeline.views import BodyView
+
+_HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
+    ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
+    ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
+)
+
+
+@dataclass(slots=True)
+class BodyTrack:
+    """What the recognizer remembers of one body id between frames."""
+
+    id: str
+    first_seen_t: float
+    last_seen_t: float
+    detector: PointingDetector = field(default_factory=PointingDetector)
+    filter: OneEuroFilter | None = None
+    joints: np.ndarray | None = None
+    """The joints the detector saw last (filtered when the filter is on)."""
+    tracking: np.ndarray | None = None
+    rows: list[list[float]] = field(default_factory=list)
+    """``joints`` as Python lists, for the detector's scalar arithmetic."""
+    states: list[int] = field(default_factory=list)
+    rejected: str | None = None
+    """Why the skeleton is not a plausible person (``None``: it is)."""
+    lost_reported: bool = False
+
+    def view(self, is_operator: bool, latest_t: float | None, hold_s: float) -> BodyView:
+        """A read-only snapshot for views (requires joints and tracking)."""
+        assert self.joints is not None and self.tracking is not None
+        detector = self.detector
+        return BodyView(
+            id=self.id,
+            joints=self.joints,
+            tracking=self.tracking,
+            rejected=self.rejected,
+            is_operator=is_operator,
+            phase=detector.phase,
+            hold_progress=detector.hold_progress(self.last_seen_t, hold_s),
+            shoulder_y={s: r.shoulder_y for s, r in detector.readings.items()},
+            gesture=gesture_view(detector.gesture) if detector.gesture is not None else None,
+            stale=self.last_seen_t != latest_t,
+        )
+
+
+def touching_hands(
+    tracks: Sequence[BodyTrack], stacked: np.ndarray, det: DetectionConfig
+) -> dict[str, frozenset[Side]]:
+    """Which hands of each plausible body touch another plausible body.
+
+    ``stacked`` is the frame's joints of every track, in order (used as is when every track is a
+    plausible person, the usual case).
+    """
+    people = [tr for tr in tracks if tr.rejected is None and tr.joints is not None]
+    if len(people) < 2:
+        return {}
+    # Only a hand that may be pointing can start a gesture; most frames have none.
+    candidates: list[tuple[int, Side, int]] = [
+        (i, side, hand)
+        for i, tr in enumerate(people)
+        for side, hand, shoulder in _HAND_SHOULDER
+        if may_point(tr.rows[hand], tr.rows[shoulder], det)
+    ]
+    if not candidates:
+        return {}
+    everyone = len(people) == len(tracks)
+    hits = hands_touching(
+        stacked if everyone else [tr.joints for tr in people if tr.joints is not None],
+        [i for i, _, _ in candidates],
+        [hand for _, _, hand in candidates],
+        det.contact_distance_m,
+    )
+    contacts: dict[str, set[Side]] = {}
+    for (i, side, _), hit in zip(candidates, hits, strict=True):
+        if hit:
+            contacts.setdefault(people[i].id, set()).add(side)
+    return {body_id: frozenset(sides) for body_id, sides in contacts.items()}
