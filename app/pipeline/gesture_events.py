@@ -40,32 +40,19 @@ def gesture_view(gesture: Gesture, body_id: str | None = None) -> PointingGestur
 
 def pointing_event(transition: Transition, body_id: str, t: float) -> Event:
     g = transition.gesture
-    direction = (g.direction[0], g.direction[1])
+    fields = {
+        "t": t,
+        "body_id": body_id,
+        "arm": g.arm,
+        "direction": (g.direction[0], g.direction[1]),
+        "heading_deg": g.heading_deg,
+        "compass": g.compass,
+        "speed": g.speed,
+        "detection_s": g.detection_s,
+        "elevation_deg": g.elevation_deg,
+        "ray": gesture_ray(g),
+    }
     if transition.kind == "ended":
-        return PointingEnded(
-            t=t,
-            body_id=body_id,
-            arm=g.arm,
-            direction=direction,
-            heading_deg=g.heading_deg,
-            compass=g.compass,
-            speed=g.speed,
-            detection_s=g.detection_s,
-            elevation_deg=g.elevation_deg,
-            ray=gesture_ray(g),
-            reason=transition.reason,
-            duration_s=t - g.started_t,
-        )
+        return PointingEnded(**fields, reason=transition.reason, duration_s=t - g.started_t)
     kind = PointingStarted if transition.kind == "started" else PointingUpdated
-    return kind(
-        t=t,
-        body_id=body_id,
-        arm=g.arm,
-        direction=direction,
-        heading_deg=g.heading_deg,
-        compass=g.compass,
-        speed=g.speed,
-        detection_s=g.detection_s,
-        elevation_deg=g.elevation_deg,
-        ray=gesture_ray(g),
-    )
+    return kind(**fields)

@@ -18,6 +18,8 @@ from pathlib import Path
 import httpx
 import pytest
 
+from app.bench.scene import CHROMIUM
+from app.bench.scene import CHROMIUM_FLAGS as FLAGS
 from tests.camera_support import cameraman_video, require_camera_extra
 from tests.server_support import WAIT_S
 
@@ -25,10 +27,6 @@ pytestmark = pytest.mark.browser
 
 REPO = Path(__file__).resolve().parents[2]
 ARTIFACTS = REPO / "artifacts"
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update",
-         "--disable-sync"]  # fmt: skip
 
 
 @pytest.fixture(scope="module")

@@ -19,6 +19,8 @@ import httpx
 import numpy as np
 import pytest
 
+from app.bench.scene import CHROMIUM
+from app.bench.scene import CHROMIUM_FLAGS as FLAGS
 from app.config import PointbotConfig
 from app.scene.bodies import OPERATOR, RAY_COLOR
 from app.scene.camera import OVERVIEW, board_corners, project, screen_box
@@ -28,17 +30,6 @@ from tests.server_support import WAIT_S
 
 pytestmark = pytest.mark.browser
 
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = [
-    "--headless=new",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 WIDTH, HEIGHT = 1600, 1000
 ARTIFACTS = Path(__file__).resolve().parents[2] / "artifacts"
 Box = tuple[float, float, float, float]

@@ -9,23 +9,14 @@ from pathlib import Path
 import httpx
 import pytest
 
+from app.bench.scene import CHROMIUM
+from app.bench.scene import CHROMIUM_FLAGS as FLAGS
 from app.config import PointbotConfig
 from app.server import start_server
 from tests.server_support import WAIT_S
 
 pytestmark = pytest.mark.browser
 
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = [
-    "--headless=new",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 ARTIFACTS = Path(__file__).resolve().parents[2] / "artifacts"
 
 
@@ -97,16 +88,17 @@ def test_viser_page_controls_move_the_config_both_ways(browser, server):
         assert _slider_value(page, "Hold time (s)") == "1"
 
         # Move the slider in the page: click its track at 30 % (of 0..5 s). (Not by keyboard:
-        # viser's camera also listens to the arrow keys.)
-        track = page.evaluate(
-            f"""(label) => {{
-                const r = ({_THUMB})(label).closest(".mantine-Slider-root")
-                    .querySelector(".mantine-Slider-track").getBoundingClientRect();
-                return [r.left, r.top, r.width, r.height];
-            }}""",
+        # viser's camera also listens to the arrow keys.) The panel above it changes height
+        # with the live status, so the click goes to the element, positioned when it is made.
+        track = page.evaluate_handle(
+            f"""(label) => ({_THUMB})(label).closest(".mantine-Slider-root")
+                .querySelector(".mantine-Slider-track")""",
             "Hold time (s)",
-        )
-        page.mouse.click(track[0] + 0.3 * track[2], track[1] + track[3] / 2)
+        ).as_element()
+        assert track is not None
+        box = track.bounding_box()
+        assert box is not None
+        track.click(position={"x": 0.3 * box["width"], "y": box["height"] / 2})
         hold = _wait(
             lambda: (v := api.get("/api/config").json()["detection"]["hold_s"]) != 1.0 and v,
             "the slider's value in GET /api/config",
