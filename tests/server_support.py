@@ -17,6 +17,9 @@ from app.pipeline.skeleton import Frame
 #: Generous: a loaded CI machine may be slow, and a wait only ends early when the content is seen.
 WAIT_S = 20.0
 
+#: pointbot takes state-changing requests only as JSON (an HTML form cannot send them).
+JSON_HEADERS = {"content-type": "application/json"}
+
 
 def gesture(heading_deg: float, t0: float = 0.0, body_id: str = "1") -> RenderedGesture:
     """A clean pointing gesture (raise, hold 1.8 s, lower) by one synthetic person."""

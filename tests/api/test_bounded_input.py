@@ -15,9 +15,8 @@ from app.api.ingest_parsing import MAX_BODY_FRAMES
 from app.config import PointbotConfig
 from app.device.json_limits import MAX_DEPTH, nesting_depth_exceeds
 from app.server import start_server
-from tests.server_support import WAIT_S
+from tests.server_support import JSON_HEADERS, WAIT_S
 
-JSON = {"content-type": "application/json"}
 BOMB = "[" * 100_000 + "]" * 100_000
 SMALL_BOMB = "[" * 10_000 + "]" * 10_000  # (a config patch may have 64 kB)
 
@@ -29,12 +28,6 @@ def server(tmp_path_factory: pytest.TempPathFactory):
     )
     yield running
     running.stop()
-
-
-@pytest.fixture(scope="module")
-def client(server):
-    with httpx.Client(base_url=server.api_url, timeout=WAIT_S, trust_env=False, headers=JSON) as c:
-        yield c
 
 
 @pytest.mark.parametrize(
@@ -114,7 +107,7 @@ def test_the_frame_cap_holds_for_every_encoding(client, encoding) -> None:
         body = "\n".join(json.dumps(f) for f in frames).encode()
         headers = {"content-type": "application/x-ndjson"}
     else:
-        body, headers = json.dumps(frames).encode(), JSON
+        body, headers = json.dumps(frames).encode(), JSON_HEADERS
     response = client.post("/api/frames", content=body, headers=headers)
     assert response.status_code == 413
     assert f"over the limit of {MAX_BODY_FRAMES}" in response.json()["detail"]["message"]

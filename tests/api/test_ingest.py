@@ -31,16 +31,6 @@ def server(tmp_path_factory: pytest.TempPathFactory):
 
 
 @pytest.fixture(scope="module")
-def client(server):
-    # pointbot takes state-changing requests only as JSON (an HTML form cannot send them)
-    headers = {"content-type": "application/json"}
-    with httpx.Client(
-        base_url=server.api_url, timeout=WAIT_S, trust_env=False, headers=headers
-    ) as c:
-        yield c
-
-
-@pytest.fixture(scope="module")
 def first_gesture(server, client):
     """One gesture at 45° posted as a JSON array, seen on /ws/events; later tests build on it."""
     g = gesture(45.0, t0=0.0)

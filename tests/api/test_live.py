@@ -6,7 +6,6 @@ import json
 import time
 from pathlib import Path
 
-import httpx
 import jsonschema
 import pytest
 
@@ -26,16 +25,6 @@ def server(tmp_path_factory: pytest.TempPathFactory):
     )
     yield running
     running.stop()
-
-
-@pytest.fixture(scope="module")
-def client(server):
-    # pointbot takes state-changing requests only as JSON (an HTML form cannot send them)
-    headers = {"content-type": "application/json"}
-    with httpx.Client(
-        base_url=server.api_url, timeout=WAIT_S, trust_env=False, headers=headers
-    ) as c:
-        yield c
 
 
 def test_a_gesture_of_the_synthetic_person_yields_pointing_started_on_the_socket(server):

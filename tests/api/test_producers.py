@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 
-import httpx
 import pytest
 from websockets.sync.client import connect
 
@@ -16,8 +15,6 @@ from app.pipeline.skeleton import Frame
 from app.server import start_server
 from tests.server_support import WAIT_S, frame_objects, gesture
 
-JSON = {"content-type": "application/json"}
-
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory):
@@ -27,12 +24,6 @@ def server(tmp_path_factory: pytest.TempPathFactory):
     )
     yield running
     running.stop()
-
-
-@pytest.fixture(scope="module")
-def client(server):
-    with httpx.Client(base_url=server.api_url, timeout=WAIT_S, trust_env=False, headers=JSON) as c:
-        yield c
 
 
 def test_after_an_absurd_t_from_one_producer_the_others_are_accepted(client) -> None:
