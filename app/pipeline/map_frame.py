@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from app.config import SensorConfig
-from app.pipeline.events import Ray
+from app.pipeline.events import Ray, WireModel
 
 #: Camera axes of the paper's pose in the map: X (left) is east, Y (up) is up, Z (view) south.
 CAMERA_TO_MAP_BASE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -102,7 +102,7 @@ def map_heading_deg(east: float, north: float) -> float:
 
 
 def floor_hit(
-    origin: np.ndarray, direction: np.ndarray, max_range_m: float = 50.0
+    origin: Sequence[float], direction: Sequence[float], max_range_m: float = 50.0
 ) -> tuple[float, float, float] | None:
     """Where a map ray meets the floor (z = 0), or None when it does not within range."""
     if direction[2] >= -1e-9 or origin[2] <= 0.0:
@@ -110,38 +110,42 @@ def floor_hit(
     s = -origin[2] / direction[2]
     if s > max_range_m:
         return None
-    hit = origin + s * direction
-    return round(float(hit[0]), 4), round(float(hit[1]), 4), 0.0
+    x = float(origin[0] + s * direction[0])
+    y = float(origin[1] + s * direction[1])
+    return round(x, 4), round(y, 4), 0.0
 
 
 def map_ray(
     pose: SensorPose, origin: Sequence[float], direction: Sequence[float]
 ) -> dict[str, Any] | None:
-    """A camera-space ray (origin point, direction) as map-frame fields; None if degenerate."""
-    o = np.asarray(origin, dtype=np.float64)
-    d = np.asarray(direction, dtype=np.float64)
-    if not (np.all(np.isfinite(o)) and np.all(np.isfinite(d))):
+    """A camera-space ray (origin point, direction) as map-frame fields; None if degenerate.
+
+    Plain float arithmetic on three-vectors: every emitted event pays this, and a dozen tiny
+    numpy calls cost more than the sums themselves.
+    """
+    ox, oy, oz = (float(v) for v in origin)
+    dx, dy, dz = (float(v) for v in direction)
+    if not all(math.isfinite(v) for v in (ox, oy, oz, dx, dy, dz)):
         return None
-    n = float(np.linalg.norm(d))
+    n = math.sqrt(dx * dx + dy * dy + dz * dz)
     if n < 1e-9:
         return None
-    mo = pose.to_map(o)
-    md = pose.vector_to_map(d / n)
+    dx, dy, dz = dx / n, dy / n, dz / n
+    rotation, position = pose.rotation.tolist(), pose.position.tolist()
+    mo = [r[0] * ox + r[1] * oy + r[2] * oz + p for r, p in zip(rotation, position, strict=True)]
+    md = [r[0] * dx + r[1] * dy + r[2] * dz for r in rotation]
     floor_len = math.hypot(md[0], md[1])
     fields: dict[str, Any] = {
         "map_ray": Ray(
-            origin=_vector3(round(float(v), 4) for v in mo),
-            direction=_vector3(round(float(v), 5) for v in md),
+            origin=_vector3(round(v, 4) for v in mo),
+            direction=_vector3(round(v, 5) for v in md),
         )
     }
     hit = floor_hit(mo, md)
     if hit is not None:
         fields["map_floor_hit"] = hit
     if floor_len > 1e-9:
-        fields["map_direction"] = (
-            round(float(md[0] / floor_len), 5),
-            round(float(md[1] / floor_len), 5),
-        )
+        fields["map_direction"] = (round(md[0] / floor_len, 5), round(md[1] / floor_len, 5))
         fields["map_heading_deg"] = round(map_heading_deg(md[0], md[1]), 3)
     return fields
 
@@ -178,20 +182,25 @@ def ray_from_joints(
 def map_fields(
     event: Any, pose: SensorPose, joints: np.ndarray | None, ray_method: str
 ) -> dict[str, Any]:
-    """The map-frame fields of one event (its wire fields readable by name, as the typed events
-    and plain dicts both are): ``sensor_id`` always, the ray for pointing events.
+    """The map-frame fields of one event (a typed event, or its JSON as a plain dict):
+    ``sensor_id`` always, the ray for pointing events.
 
     A ``ray`` the recognizer put in the event (camera space) is used as is; otherwise the ray
     is rebuilt from the body's joints (the same ones the recognizer judged).
     """
     fields: dict[str, Any] = {"sensor_id": pose.sensor_id}
-    if not str(event.get("type", "")).startswith("pointing_"):
+    typed = isinstance(event, WireModel)
+    kind = getattr(event, "type", "") if typed else event.get("type", "")
+    if not str(kind).startswith("pointing_"):
         return fields
-    ray = event.get("ray")
-    if isinstance(ray, dict) and "origin" in ray and "direction" in ray:
+    ray = getattr(event, "ray", None) if typed else event.get("ray")
+    arm = getattr(event, "arm", None) if typed else event.get("arm")
+    if isinstance(ray, Ray):
+        origin, direction = ray.origin, ray.direction
+    elif isinstance(ray, dict) and "origin" in ray and "direction" in ray:
         origin, direction = ray["origin"], ray["direction"]
-    elif joints is not None and event.get("arm") in HAND:
-        found = ray_from_joints(joints, str(event["arm"]), ray_method)
+    elif joints is not None and arm in HAND:
+        found = ray_from_joints(joints, str(arm), ray_method)
         if found is None:
             return fields
         origin, direction = found

@@ -68,6 +68,8 @@ class Recognizer:
         self._leveler = Leveler()
         self._joints = np.empty((0, 25, 3))
         """This frame's (filtered) joints of every body, stacked in frame order."""
+        self._pose: tuple[tuple[object, ...], SensorPose] | None = None
+        """The map pose events were last given, with the angles it was made for."""
 
     @property
     def config(self) -> PointbotConfig:
@@ -156,9 +158,13 @@ class Recognizer:
         # The map pose takes the tilt the skeletons are levelled by (the running estimate when
         # sensor.level is auto), so a tilted sensor whose config says level still maps right.
         pitch_deg, roll_deg = self._leveler.angles() or (sensor.pitch_deg, sensor.roll_deg)
-        pose = SensorPose.from_angles(
-            sensor.id, sensor.position_m, sensor.yaw_deg, pitch_deg, roll_deg
-        )
+        key = (sensor.id, tuple(sensor.position_m), sensor.yaw_deg, pitch_deg, roll_deg)
+        if self._pose is None or self._pose[0] != key:
+            pose = SensorPose.from_angles(
+                sensor.id, sensor.position_m, sensor.yaw_deg, pitch_deg, roll_deg
+            )
+            self._pose = (key, pose)
+        pose = self._pose[1]
         out: list[Event] = []
         for event in events:
             track = self._tracks.get(str(event.get("body_id")))
