@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from app.config import DetectionConfig
-from app.pipeline.geometry import top_view_direction
+from app.pipeline.geometry import MIN_TOP_VIEW_LENGTH_M, top_view_direction
 from app.pipeline.skeleton import NOT_TRACKED, TRACKED, Joint
 
 Side = Literal["left", "right"]
@@ -55,44 +55,81 @@ class ArmReading:
     """The configured ray's 3D unit vector (start → hand)."""
 
 
+#: Per ray method and arm: (shoulder, elbow, wrist, hand, ray start) joint indices.
+_ARM_JOINTS: dict[str, dict[Side, tuple[int, int, int, int, int]]] = {
+    method: {side: (*ARM[side], start(side)) for side in ("left", "right")}
+    for method, start in (
+        ("shoulder-hand", lambda side: ARM[side][0]),
+        ("head-hand", lambda side: HEAD),
+        ("elbow-hand", lambda side: ARM[side][1]),
+    )
+}
+
+
 def read_arm(
     rows: list[list[float]], tracking: list[int], side: Side, ray_method: str
 ) -> ArmReading:
-    """Measures one arm; a joint in state NOT_TRACKED counts as missing."""
-    shoulder_i, elbow_i, wrist_i, hand_i = ARM[side]
-    ray_start_i = {"shoulder-hand": shoulder_i, "head-hand": HEAD, "elbow-hand": elbow_i}[
-        ray_method
-    ]
-    needed = (shoulder_i, elbow_i, wrist_i, hand_i, ray_start_i)
-    states = [tracking[i] for i in needed]
+    """Measures one arm; a joint in state NOT_TRACKED counts as missing.
+
+    Called for both arms of every body in every frame, so it reads the joints once and
+    reuses what two measurements share (the shoulder→hand top-view length is the reach).
+    """
+    shoulder_i, elbow_i, wrist_i, hand_i, start_i = _ARM_JOINTS[ray_method][side]
+    states = (
+        tracking[shoulder_i],
+        tracking[elbow_i],
+        tracking[wrist_i],
+        tracking[hand_i],
+        tracking[start_i],
+    )
     if NOT_TRACKED in states:
         return ArmReading(side, present=False, tracked=False)
     shoulder, elbow, wrist, hand = rows[shoulder_i], rows[elbow_i], rows[wrist_i], rows[hand_i]
-    start = rows[ray_start_i]
+    start = rows[start_i]
     if math.isnan(shoulder[0] + elbow[0] + wrist[0] + hand[0] + start[0]):
         return ArmReading(side, present=False, tracked=False)
     bone_length = math.dist(shoulder, elbow) + math.dist(elbow, wrist) + math.dist(wrist, hand)
     straight = math.dist(shoulder, hand)
-    dy = hand[1] - shoulder[1]
-    reach = math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2])
-    rx, ry, rz = hand[0] - start[0], hand[1] - start[1], hand[2] - start[2]
+    dx, dy, dz = hand[0] - shoulder[0], hand[1] - shoulder[1], hand[2] - shoulder[2]
+    reach = math.hypot(dx, dz)
+    # top_view_direction(shoulder, hand), from the reach already measured.
+    arm_direction = (dx / reach, dz / reach) if reach > MIN_TOP_VIEW_LENGTH_M else None
+    if start_i == shoulder_i:
+        rx, ry, rz = dx, dy, dz
+        direction = arm_direction
+    else:
+        rx, ry, rz = hand[0] - start[0], hand[1] - start[1], hand[2] - start[2]
+        direction = top_view_direction(start, hand)
     ray_length = math.sqrt(rx * rx + ry * ry + rz * rz)
     return ArmReading(
         side=side,
         present=True,
-        tracked=all(state == TRACKED for state in states),
+        tracked=states == _ALL_TRACKED,
         shoulder_y=shoulder[1],
         dy=dy,
         reach=reach,
         length=straight,
         extension=straight / bone_length if bone_length > 0.0 else 0.0,
         elevation_deg=math.degrees(math.atan2(dy, reach)),
-        arm_direction=top_view_direction(shoulder, hand),
-        direction=top_view_direction(start, hand),
+        arm_direction=arm_direction,
+        direction=direction,
         ray_origin=(start[0], start[1], start[2]),
         ray_direction=(
             (rx / ray_length, ry / ray_length, rz / ray_length) if ray_length > 0.0 else None
         ),
+    )
+
+
+_ALL_TRACKED = (TRACKED,) * 5
+
+
+def pointing_shape(reading: ArmReading, det: DetectionConfig) -> bool:
+    """Whether the arm itself has a pointing shape: a floor direction and, when the robust
+    checks ask for it, stretched out and reaching away from the body."""
+    if reading.direction is None:
+        return False
+    return not det.require_extension or (
+        reading.extension >= det.min_extension and reading.reach >= det.min_reach_m
     )
 
 
@@ -121,14 +158,3 @@ def rotate(rotation: Rotation, v: tuple[float, float, float]) -> tuple[float, fl
         r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
         r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2],
     )
-
-
-def may_point(hand: list[float], shoulder: list[float], det: DetectionConfig) -> bool:
-    """Whether a hand is where a gesture could start (the criterion's band, widened)."""
-    dy = hand[1] - shoulder[1]
-    if det.criterion == "height":
-        return abs(dy) <= det.tolerance_m
-    reach = math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2])
-    elevation = math.degrees(math.atan2(dy, reach))
-    widen = det.release_hysteresis_deg
-    return det.lowest_elevation_deg - widen <= elevation <= det.max_elevation_deg + widen

@@ -11,7 +11,7 @@ from app.pipeline.events import (
     Ray,
     RecognizerEvent,
 )
-from app.pipeline.pointing import Gesture, Transition
+from app.pipeline.gesture import Gesture, Transition
 
 Event = RecognizerEvent
 

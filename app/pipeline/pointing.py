@@ -21,16 +21,24 @@ from typing import Literal
 from app.config import DetectionConfig, PointbotConfig
 from app.pipeline.arm import ARM as _ARM
 from app.pipeline.arm import HEAD as _HEAD
-from app.pipeline.arm import ArmReading, Rotation, Side, in_band, read_arm, rotate
+from app.pipeline.arm import (
+    ArmReading,
+    Rotation,
+    Side,
+    in_band,
+    pointing_shape,
+    read_arm,
+    rotate,
+)
 from app.pipeline.arrival import ArmHistory, rise_extension
 from app.pipeline.geometry import (
     angle_between_deg,
-    compass_label,
     heading_deg,
     heading_difference_deg,
     speed_from_height,
     spread_from_mean_deg,
 )
+from app.pipeline.gesture import Gesture, Transition
 from app.pipeline.skeleton import NOT_TRACKED
 
 SIDES: tuple[Side, Side] = ("left", "right")
@@ -43,39 +51,6 @@ _TIME_EPSILON_S = 1e-6
 _LATE_WINDOW_S = 0.3
 #: A live gesture ends as "arm_bent" only when the extension falls this far below the minimum.
 _EXTENSION_HYSTERESIS = 0.1
-
-
-@dataclass(slots=True)
-class Gesture:
-    """A recognised, live pointing gesture."""
-
-    arm: Side
-    started_t: float
-    detection_s: float
-    direction: tuple[float, float]
-    heading_deg: float
-    speed: float
-    elevation_deg: float = 0.0
-    """The arm's angle above the horizontal (levelled), degrees."""
-    ray_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    """Where the pointing ray starts, in sensor (camera) space."""
-    ray_direction: tuple[float, float, float] = (0.0, 0.0, 1.0)
-    """The pointing ray's unit vector, in sensor (camera) space."""
-    emitted_heading_deg: float = 0.0
-    emitted_speed: float = 0.0
-
-    @property
-    def compass(self) -> str:
-        return compass_label(self.heading_deg)
-
-
-@dataclass(slots=True)
-class Transition:
-    """What a frame did to the gesture: it started, moved meaningfully, or ended."""
-
-    kind: Literal["started", "updated", "ended"]
-    gesture: Gesture
-    reason: str = ""
 
 
 @dataclass(slots=True)
@@ -123,6 +98,8 @@ class PointingDetector:
     _to_sensor: Rotation = None
     _ended_t: float | None = None
     """When this body's last gesture ended (the last frame the gesture saw)."""
+    _read: bool = False
+    """Whether :meth:`read` measured the arms of the frame :meth:`update` is about to take."""
 
     def hold_progress(self, t: float, hold_s: float) -> float:
         """How far (0..1) the most advanced hold is; 1 while pointing."""
@@ -132,6 +109,31 @@ class PointingDetector:
         if not started or hold_s <= 0.0:
             return 0.0
         return min(1.0, (t - min(started)) / hold_s)
+
+    def read(self, t: float, rows: list[list[float]], tracking: list[int], ray_method: str) -> None:
+        """Measures both arms for this frame (and keeps their history for the rise cue).
+
+        The recognizer reads every body first, so that its cross-body checks (contacts) can
+        look at the readings before :meth:`update` advances the state machine.
+        """
+        left = read_arm(rows, tracking, "left", ray_method)
+        right = read_arm(rows, tracking, "right", ray_method)
+        self.readings = {"left": left, "right": right}
+        if left.present:
+            self.histories["left"].add(t, left.elevation_deg, left.extension)
+        if right.present:
+            self.histories["right"].add(t, right.elevation_deg, right.extension)
+        self._read = True
+
+    def may_start(self, side: Side, det: DetectionConfig) -> bool:
+        """Whether this arm could start a gesture this frame, so a contact would matter."""
+        reading = self.readings.get(side)
+        return (
+            self.gesture is None
+            and reading is not None
+            and in_band(reading, det)
+            and pointing_shape(reading, det)
+        )
 
     def update(
         self,
@@ -146,18 +148,13 @@ class PointingDetector:
         """Advances one frame. ``touching`` names the hands that touch another body.
 
         ``rows`` are levelled joints when leveling is on; ``to_sensor`` rotates levelled
-        vectors back into sensor space (for the events' 3D ray).
+        vectors back into sensor space (for the events' 3D ray). The arms are read here unless
+        :meth:`read` already read this frame.
         """
-        ray = config.detection.ray_method
-        readings: dict[Side, ArmReading] = {
-            side: read_arm(rows, tracking, side, ray) for side in SIDES
-        }
-        self.readings = readings
+        if not self._read:
+            self.read(t, rows, tracking, config.detection.ray_method)
+        self._read = False
         self._to_sensor = to_sensor
-        for side in SIDES:
-            reading = readings[side]
-            if reading.present:
-                self.histories[side].add(t, reading.elevation_deg, reading.extension)
         if self.gesture is not None:
             speed = self._speed_for(self.gesture.arm, rows, tracking, config, self.gesture.speed)
             return self._continue(t, speed, implausible, config)
@@ -345,13 +342,8 @@ class PointingDetector:
     def _pose_ok(
         self, reading: ArmReading, implausible: str | None, config: PointbotConfig
     ) -> bool:
-        """Whether the arm itself has a pointing shape (robust checks per the config)."""
-        det = config.detection
-        if reading.direction is None:
-            return False
-        if det.require_extension and (
-            reading.extension < det.min_extension or reading.reach < det.min_reach_m
-        ):
+        """Whether the arm has a pointing shape and its body is a person (robust checks)."""
+        if not pointing_shape(reading, config.detection):
             return False
         return not (config.body.check_plausibility and implausible is not None)
 

@@ -131,6 +131,9 @@ class Recognizer:
             tracks.append(track)
         self._observe(tracks, frame.bodies, t)
         self._level_tracks(t, tracks)
+        ray_method = self._config.detection.ray_method
+        for track in tracks:
+            track.detector.read(t, track.rows, track.states, ray_method)
         contacts = self._contacts(tracks)
         for track in tracks:
             transition = self._detect(track, t, contacts.get(track.id, frozenset()))

@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from app.detection_config import DetectionConfig
-from app.pipeline.arm import may_point
 from app.pipeline.contacts import hands_touching
 from app.pipeline.gesture_events import gesture_view
 from app.pipeline.one_euro import OneEuroFilter
@@ -21,9 +20,9 @@ from app.pipeline.pointing import PointingDetector, Side
 from app.pipeline.skeleton import Joint
 from app.pipeline.views import BodyView
 
-_HAND_SHOULDER: tuple[tuple[Side, int, int], ...] = (
-    ("left", int(Joint.HandLeft), int(Joint.ShoulderLeft)),
-    ("right", int(Joint.HandRight), int(Joint.ShoulderRight)),
+_HANDS: tuple[tuple[Side, int], ...] = (
+    ("left", int(Joint.HandLeft)),
+    ("right", int(Joint.HandRight)),
 )
 
 
@@ -75,12 +74,13 @@ def touching_hands(
     people = [tr for tr in tracks if tr.rejected is None and tr.joints is not None]
     if len(people) < 2:
         return {}
-    # Only a hand that may be pointing can start a gesture; most frames have none.
+    # A contact only matters to a hand that could start a gesture now (in the band, shaped
+    # like pointing, its body not pointing already); most frames have none.
     candidates: list[tuple[int, Side, int]] = [
         (i, side, hand)
         for i, tr in enumerate(people)
-        for side, hand, shoulder in _HAND_SHOULDER
-        if may_point(tr.rows[hand], tr.rows[shoulder], det)
+        for side, hand in _HANDS
+        if tr.detector.may_start(side, det)
     ]
     if not candidates:
         return {}
