@@ -12,9 +12,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-#: Where absent (NaN) joints are put so that they never come within reach of a hand.
-_FAR_M = 1e6
-
 
 def hands_touching(
     joints: Sequence[np.ndarray] | np.ndarray,
@@ -24,13 +21,18 @@ def hands_touching(
 ) -> list[bool]:
     """For each candidate hand (body ``owners[k]``, joint ``hands[k]``): is it within
     ``distance_m`` of any joint of any *other* body in ``joints`` (``(25, 3)`` arrays, or all
-    of them as one ``(N, 25, 3)`` array)?"""
+    of them as one ``(N, 25, 3)`` array)? Absent (NaN) joints touch nothing."""
     stacked = np.asarray(joints)  # (N, 25, 3)
-    stacked = np.where(np.isnan(stacked), _FAR_M, stacked)
     points = stacked[owners, hands]  # (M, 3)
     offsets = stacked[None] - points[:, None, None]  # (M, N, 25, 3)
     squares = offsets * offsets
-    # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up.
-    nearest = (squares[..., 0] + squares[..., 1] + squares[..., 2]).min(axis=-1)  # (M, N)
-    nearest[np.arange(len(owners)), owners] = np.inf  # a hand always touches its own body
-    return (nearest < distance_m * distance_m).any(axis=-1).tolist()
+    # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up;
+    # a NaN distance compares False, so a missing joint is never within reach.
+    near = ((squares[..., 0] + squares[..., 1] + squares[..., 2]) < distance_m * distance_m).any(
+        axis=-1
+    )  # (M, N)
+    # A hand always touches its own body: only the other bodies count.
+    return [
+        any(row[:owner]) or any(row[owner + 1 :])
+        for row, owner in zip(near.tolist(), owners, strict=True)
+    ]

@@ -50,6 +50,7 @@ SPINE_LENGTH_M = (0.25, 0.85)
 
 _SPINE_BASE = int(Joint.SpineBase)
 _SPINE_SHOULDER = int(Joint.SpineShoulder)
+_SPINE_ENDS = [_SPINE_BASE, _SPINE_SHOULDER]
 _MIN_COS_TILT = math.cos(math.radians(MAX_TILT_DEG))
 _MIN_COS_OUTLIER = math.cos(math.radians(OUTLIER_DEG))
 #: The rotation is recomputed when the up it was made for moves by more than ~0.1°.
@@ -162,14 +163,20 @@ class TiltEstimator:
             self._up = (self._sx / norm, self._sy / norm, self._sz / norm)
 
 
-def spine_of(joints: np.ndarray, states: list[int]) -> tuple[list[float], list[float]] | None:
-    """A body's camera-space (SpineBase, SpineShoulder) if both are really tracked."""
-    if states[_SPINE_BASE] != TRACKED or states[_SPINE_SHOULDER] != TRACKED:
-        return None
-    base, top = joints[_SPINE_BASE].tolist(), joints[_SPINE_SHOULDER].tolist()
-    if math.isnan(base[0] + top[0]):
-        return None
-    return base, top
+def spines_of(
+    joints: np.ndarray, states: list[list[int]], keep: list[bool]
+) -> list[tuple[list[float], list[float]]]:
+    """The camera-space (SpineBase, SpineShoulder) of every kept body whose two spine joints
+    are really tracked; ``joints`` is ``(B, 25, 3)``, ``states`` and ``keep`` one per body."""
+    ends = joints[:, _SPINE_ENDS].tolist()  # one call for every body
+    return [
+        (base, top)
+        for (base, top), body_states, kept in zip(ends, states, keep, strict=True)
+        if kept
+        and body_states[_SPINE_BASE] == TRACKED
+        and body_states[_SPINE_SHOULDER] == TRACKED
+        and not math.isnan(base[0] + top[0])
+    ]
 
 
 @dataclass(slots=True)

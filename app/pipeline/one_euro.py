@@ -9,6 +9,7 @@ directions alike.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -16,6 +17,18 @@ import numpy as np
 def _alpha(cutoff_hz: np.ndarray | float, dt: float) -> np.ndarray | float:
     tau = 1.0 / (2.0 * math.pi * cutoff_hz)
     return 1.0 / (1.0 + tau / dt)
+
+
+@dataclass(slots=True, eq=False)
+class _Stack:
+    """The state of filters last stepped together: ``(B, N, 3)`` arrays, row ``k`` being
+    ``members[k]``'s. Members read their state from here until one of them steps alone."""
+
+    members: tuple[OneEuroFilter, ...]
+    params: tuple[float, float, float]
+    t: float
+    x: np.ndarray
+    dx: np.ndarray
 
 
 class OneEuroFilter:
@@ -28,15 +41,26 @@ class OneEuroFilter:
         self._t: float | None = None
         self._x: np.ndarray | None = None
         self._dx: np.ndarray | None = None
-        self._batch: tuple[np.ndarray, np.ndarray] | None = None
-        """The stacked state this filter's state is a row of (see :func:`filter_together`)."""
+        self._stack: _Stack | None = None
+        """When set, this filter's state is a row of the stack (see :func:`filter_together`)."""
         self._row = 0
 
+    @property
+    def params(self) -> tuple[float, float, float]:
+        return self.min_cutoff_hz, self.beta, self.d_cutoff_hz
+
+    def value(self) -> np.ndarray | None:
+        """A copy of the last filtered joints (``None`` before the first sample)."""
+        self._unstack()
+        return None if self._x is None else self._x.copy()
+
     def reset(self) -> None:
-        self._t = self._x = self._dx = self._batch = None
+        self._unstack()
+        self._t = self._x = self._dx = None
 
     def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
         """The filtered joints at time ``t`` (a new array; the input is not modified)."""
+        self._unstack()
         if self._x is None or self._t is None or self._dx is None or self._x.shape != x.shape:
             return self._restart(t, x)
         dt = t - self._t
@@ -53,14 +77,23 @@ class OneEuroFilter:
         if fresh.any():
             x_hat = np.where(fresh, x, x_hat)
             dx_hat = np.where(fresh, 0.0, dx_hat)
-        self._t, self._x, self._dx, self._batch = t, x_hat, dx_hat, None
+        self._t, self._x, self._dx = t, x_hat, dx_hat
         return x_hat.copy()
 
     def _restart(self, t: float, x: np.ndarray) -> np.ndarray:
-        self._t, self._batch = t, None
+        self._t = t
         self._x = np.array(x, dtype=np.float64)
         self._dx = np.zeros_like(self._x)
         return self._x.copy()
+
+    def _unstack(self) -> None:
+        """Gives every member of this filter's stack its own state back (it steps alone now)."""
+        stack = self._stack
+        if stack is None:
+            return
+        for k, member in enumerate(stack.members):
+            member._t, member._x, member._dx = stack.t, stack.x[k], stack.dx[k]
+            member._stack = None
 
 
 def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]) -> np.ndarray:
@@ -72,19 +105,30 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
     together; the arithmetic is elementwise, so each body's result is bit for bit what its own
     filter would give. Filters that (re)start, or that a caller tuned differently, step alone.
     When the same filters step together again (the same people in the same order, the usual
-    case), their state is already stacked and is used as it is.
+    case), their stacked state is used as it is, and nothing is checked filter by filter.
     """
     if not filters:
         return np.empty((0, 0, 3))
     if len(filters) == 1:
         return filters[0](t, xs[0])[None]
+    stack = filters[0]._stack
+    if (
+        stack is not None
+        and t > stack.t
+        and stack.members == tuple(filters)
+        and all(f.params == stack.params for f in filters)
+    ):
+        x = np.array(xs)
+        if x.shape == stack.x.shape:
+            return _step(stack, t, x, t - stack.t)
     if len({id(f) for f in filters}) != len(filters):
         # One filter twice (it must see its own first result): one by one.
         return np.array([f(t, x) for f, x in zip(filters, xs, strict=True)])
     out: list[np.ndarray | None] = [None] * len(filters)
     together: list[int] = []
-    first = filters[0]
-    params = (first.min_cutoff_hz, first.beta, first.d_cutoff_hz)
+    params = filters[0].params
+    for f in filters:
+        f._unstack()
     for i, (f, x) in enumerate(zip(filters, xs, strict=True)):
         steady = (
             f._x is not None
@@ -93,7 +137,7 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
             and f._x.shape == x.shape
             and t - f._t > 0.0
         )
-        if steady and (f.min_cutoff_hz, f.beta, f.d_cutoff_hz) == params:
+        if steady and f.params == params:
             together.append(i)
         else:
             out[i] = f(t, x)
@@ -102,7 +146,7 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
         out[i] = filters[i](t, xs[i])
     elif together:
         group = [filters[i] for i in together]
-        result = _step_together(group, t, np.array([xs[i] for i in together]), params)
+        result = _stack_and_step(group, t, np.array([xs[i] for i in together]), params)
         if len(together) == len(filters):
             return result
         for k, i in enumerate(together):
@@ -110,23 +154,24 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
     return np.array(out)
 
 
-def _step_together(
+def _stack_and_step(
     group: list[OneEuroFilter], t: float, x: np.ndarray, params: tuple[float, float, float]
 ) -> np.ndarray:
-    """One step of running filters with equal parameters; returns the ``(B, N, 3)`` result."""
-    batch = group[0]._batch
-    if (
-        batch is not None
-        and batch[0].shape[0] == len(group)
-        and all(f._batch is batch and f._row == k for k, f in enumerate(group))
-    ):
-        x_prev, dx_prev = batch  # the state these filters left stacked last step
-    else:
-        x_prev = np.array([f._x for f in group])
-        dx_prev = np.array([f._dx for f in group])
+    """Stacks running filters with equal parameters and steps them together."""
+    x_prev = np.array([f._x for f in group])
+    dx_prev = np.array([f._dx for f in group])
     dt = np.array([t - f._t for f in group])[:, None, None]  # type: ignore[operator]
-    min_cutoff_hz, beta, d_cutoff_hz = params
-    # The same expressions as OneEuroFilter.__call__, broadcast over the first axis.
+    stack = _Stack(tuple(group), params, t, x_prev, dx_prev)
+    for k, f in enumerate(group):
+        f._stack, f._row = stack, k
+    return _step(stack, t, x, dt)
+
+
+def _step(stack: _Stack, t: float, x: np.ndarray, dt: np.ndarray | float) -> np.ndarray:
+    """One step of the stacked filters: the same expressions as ``OneEuroFilter.__call__``,
+    broadcast over the first axis (``dt`` one time step for all, or one per member)."""
+    x_prev, dx_prev = stack.x, stack.dx
+    min_cutoff_hz, beta, d_cutoff_hz = stack.params
     dx = (x - x_prev) / dt
     dx_hat = dx_prev + _alpha(d_cutoff_hz, dt) * (dx - dx_prev)  # type: ignore[arg-type]
     # x² + y² + z² added in the order numpy's sum over three elements adds them, without a
@@ -139,8 +184,5 @@ def _step_together(
     if fresh.any():
         x_hat = np.where(fresh, x, x_hat)
         dx_hat = np.where(fresh, 0.0, dx_hat)
-    stacked = (x_hat, dx_hat)
-    for k, f in enumerate(group):
-        f._t, f._x, f._dx = t, x_hat[k], dx_hat[k]
-        f._batch, f._row = stacked, k
+    stack.t, stack.x, stack.dx = t, x_hat, dx_hat
     return x_hat.copy()

@@ -7,6 +7,7 @@ length. Each check only looks at joints that are present.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -52,11 +53,30 @@ def _distance(a: list[float], b: list[float]) -> float | None:
 
 
 _TORSO = (int(Joint.Head), int(Joint.SpineBase))
-_BONE_A = np.array([_TORSO[0]] + [int(a) for _, a, _ in _ARM_BONES])
-_BONE_B = np.array([_TORSO[1]] + [int(b) for _, _, b in _ARM_BONES])
+#: The torso's and arm bones' first joints, then their second joints (one fancy index).
+_BONE_ENDS = np.array(
+    [_TORSO[0]]
+    + [int(a) for _, a, _ in _ARM_BONES]
+    + [_TORSO[1]]
+    + [int(b) for _, _, b in _ARM_BONES]
+)
+_BONES = 1 + len(_ARM_BONES)
 #: Lengths this close to a limit are judged by :func:`implausibility` itself: numpy's and
 #: ``math.dist``'s last bits may differ, and a verdict must not depend on which computed it.
 _MARGIN_M = 1e-9
+
+
+@functools.lru_cache(maxsize=8)
+def _clear_bands(
+    min_torso_m: float, max_torso_m: float, min_bone_m: float, max_bone_m: float
+) -> tuple[float, float, float, float]:
+    """The open bands of *squared* torso and arm-bone lengths clearly inside the limits."""
+    return (
+        (min_torso_m + _MARGIN_M) ** 2,
+        (max_torso_m - _MARGIN_M) ** 2,
+        (min_bone_m + _MARGIN_M) ** 2,
+        (max_bone_m - _MARGIN_M) ** 2,
+    )
 
 
 def implausibilities(
@@ -69,17 +89,24 @@ def implausibilities(
     lies clearly inside its limits (or is missing) and that has enough tracked joints is
     plausible. Any other body is judged by :func:`implausibility`, which words the reason.
     """
-    tracked = (tracking == TRACKED).sum(axis=1)  # (B,)
-    offsets = joints[:, _BONE_A] - joints[:, _BONE_B]  # (B, 5, 3)
-    squared = (offsets * offsets).sum(axis=2)  # (B, 5), NaN where a joint is absent
-    low = np.array([config.min_torso_m] + [config.min_arm_bone_m] * 4) + _MARGIN_M
-    high = np.array([config.max_torso_m] + [config.max_arm_bone_m] * 4) - _MARGIN_M
-    middle, half = (high * high + low * low) / 2.0, (high * high - low * low) / 2.0
-    # Outside (low, high) in squares; a NaN length compares False, so a missing bone passes.
-    outside = (np.abs(squared - middle) >= half).any(axis=1)
-    clear = (~outside & (tracked >= config.min_tracked_joints)).tolist()
-    counts = tracked.tolist()
-    return [
-        None if ok else implausibility(body_rows, count, config)
-        for ok, body_rows, count in zip(clear, rows, counts, strict=True)
-    ]
+    ends = joints[:, _BONE_ENDS]
+    offsets = ends[:, :_BONES] - ends[:, _BONES:]  # (B, 5, 3)
+    squared = (offsets * offsets).sum(axis=2).tolist()  # (B, 5), NaN where a joint is absent
+    counts = (tracking == TRACKED).sum(axis=1).tolist()
+    t_low, t_high, b_low, b_high = _clear_bands(
+        config.min_torso_m, config.max_torso_m, config.min_arm_bone_m, config.max_arm_bone_m
+    )
+    need = config.min_tracked_joints
+    verdicts: list[str | None] = []
+    for (torso, b1, b2, b3, b4), count, body_rows in zip(squared, counts, rows, strict=True):
+        # A NaN length (a missing joint) passes, as in implausibility: v != v.
+        clear = (
+            count >= need
+            and (t_low < torso < t_high or torso != torso)
+            and (b_low < b1 < b_high or b1 != b1)
+            and (b_low < b2 < b_high or b2 != b2)
+            and (b_low < b3 < b_high or b3 != b3)
+            and (b_low < b4 < b_high or b4 != b4)
+        )
+        verdicts.append(None if clear else implausibility(body_rows, count, config))
+    return verdicts

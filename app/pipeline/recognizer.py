@@ -37,7 +37,7 @@ from app.pipeline.events import (
     TrackingLost,
 )
 from app.pipeline.gesture_events import gesture_view, pointing_event
-from app.pipeline.leveling import Leveler, TiltEstimator, spine_of
+from app.pipeline.leveling import Leveler, TiltEstimator, spines_of
 from app.pipeline.map_frame import SensorPose, map_fields
 from app.pipeline.one_euro import OneEuroFilter, filter_together
 from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
@@ -241,14 +241,12 @@ class Recognizer:
         """Turns this frame's joints into the world's vertical frame (``sensor.level``)."""
         leveler = self._leveler
         spines = []
-        if self._config.sensor.level == "auto":
-            spines = [
-                spine
-                for tr in tracks
-                if tr.rejected is None
-                and tr.joints is not None
-                and (spine := spine_of(tr.joints, tr.states)) is not None
-            ]
+        if self._config.sensor.level == "auto" and tracks:
+            spines = spines_of(
+                self._joints,
+                [tr.states for tr in tracks],
+                [tr.rejected is None for tr in tracks],
+            )
         used = leveler.rotation
         level = leveler.update(t, self._config.sensor, spines)
         if level is used:

@@ -122,7 +122,8 @@ def test_batched_filter_matches_each_filter_with_gaps_and_missing_joints() -> No
     # Results are the caller's to keep: changing one does not change the filter's state.
     out = filter_together(together[:2], 11.0, [np.zeros((25, 3))] * 2)
     out[0][:] = 99.0
-    assert not np.any(together[0]._x == 99.0)
+    kept = together[0].value()
+    assert kept is not None and not np.any(kept == 99.0)
 
 
 def test_batched_plausibility_gives_the_same_verdicts_and_reasons() -> None:
