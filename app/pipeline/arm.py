@@ -7,11 +7,12 @@ because per-joint arithmetic on 3-vectors is several times faster in plain float
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
 
 from app.config import DetectionConfig
-from app.pipeline.geometry import MIN_TOP_VIEW_LENGTH_M, top_view_direction
+from app.pipeline.geometry import top_view_direction
 from app.pipeline.skeleton import NOT_TRACKED, TRACKED, Joint
 
 Side = Literal["left", "right"]
@@ -25,9 +26,16 @@ ARM: dict[Side, tuple[int, int, int, int]] = {
 HEAD = int(Joint.Head)
 
 
+_UNSET: Any = object()
+
+
 @dataclass(slots=True)
 class ArmReading:
-    """One arm's measurements in one frame."""
+    """One arm's measurements in one frame.
+
+    Every arm of every body is read in every frame, but only an arm raised into the band needs
+    its floor direction and its 3D ray: those are worked out from the joints on first use.
+    """
 
     side: Side
     present: bool
@@ -45,14 +53,51 @@ class ArmReading:
     """Straight shoulder→hand distance over the arm's length along its bones (1: straight)."""
     elevation_deg: float = math.nan
     """Shoulder→hand angle above the horizontal (deg)."""
-    arm_direction: tuple[float, float] | None = None
-    """Top-view unit shoulder→hand vector (used for the symmetry check)."""
-    direction: tuple[float, float] | None = None
-    """Top-view unit vector of the configured ray (equation 1)."""
-    ray_origin: tuple[float, float, float] | None = None
-    """The configured ray's start (the shoulder by default)."""
-    ray_direction: tuple[float, float, float] | None = None
-    """The configured ray's 3D unit vector (start → hand)."""
+    shoulder: Sequence[float] = ()
+    hand: Sequence[float] = ()
+    start: Sequence[float] = ()
+    """The configured ray's start joint (the shoulder by default); all three are [x, y, z]."""
+    _arm_direction: tuple[float, float] | None = field(default=_UNSET, init=False, repr=False)
+    _direction: tuple[float, float] | None = field(default=_UNSET, init=False, repr=False)
+
+    @property
+    def arm_direction(self) -> tuple[float, float] | None:
+        """Top-view unit shoulder→hand vector (used for the symmetry check)."""
+        if self._arm_direction is _UNSET:
+            self._arm_direction = (
+                top_view_direction(self.shoulder, self.hand) if self.present else None
+            )
+        return self._arm_direction
+
+    @property
+    def direction(self) -> tuple[float, float] | None:
+        """Top-view unit vector of the configured ray (equation 1)."""
+        if self._direction is _UNSET:
+            if self.start is self.shoulder:
+                self._direction = self.arm_direction
+            else:
+                self._direction = (
+                    top_view_direction(self.start, self.hand) if self.present else None
+                )
+        return self._direction
+
+    @property
+    def ray_origin(self) -> tuple[float, float, float] | None:
+        """The configured ray's start (the shoulder by default)."""
+        if not self.present:
+            return None
+        start = self.start
+        return (start[0], start[1], start[2])
+
+    @property
+    def ray_direction(self) -> tuple[float, float, float] | None:
+        """The configured ray's 3D unit vector (start → hand)."""
+        if not self.present:
+            return None
+        start, hand = self.start, self.hand
+        rx, ry, rz = hand[0] - start[0], hand[1] - start[1], hand[2] - start[2]
+        ray_length = math.sqrt(rx * rx + ry * ry + rz * rz)
+        return (rx / ray_length, ry / ray_length, rz / ray_length) if ray_length > 0.0 else None
 
 
 #: Per ray method and arm: (shoulder, elbow, wrist, hand, ray start) joint indices.
@@ -71,8 +116,8 @@ def read_arm(
 ) -> ArmReading:
     """Measures one arm; a joint in state NOT_TRACKED counts as missing.
 
-    Called for both arms of every body in every frame, so it reads the joints once and
-    reuses what two measurements share (the shoulder→hand top-view length is the reach).
+    Called for both arms of every body in every frame: it measures what every frame needs (the
+    band, the rise cue's history) and leaves the directions to the reading's first use.
     """
     shoulder_i, elbow_i, wrist_i, hand_i, start_i = _ARM_JOINTS[ray_method][side]
     states = (
@@ -90,33 +135,23 @@ def read_arm(
         return ArmReading(side, present=False, tracked=False)
     bone_length = math.dist(shoulder, elbow) + math.dist(elbow, wrist) + math.dist(wrist, hand)
     straight = math.dist(shoulder, hand)
-    dx, dy, dz = hand[0] - shoulder[0], hand[1] - shoulder[1], hand[2] - shoulder[2]
-    reach = math.hypot(dx, dz)
-    # top_view_direction(shoulder, hand), from the reach already measured.
-    arm_direction = (dx / reach, dz / reach) if reach > MIN_TOP_VIEW_LENGTH_M else None
-    if start_i == shoulder_i:
-        rx, ry, rz = dx, dy, dz
-        direction = arm_direction
-    else:
-        rx, ry, rz = hand[0] - start[0], hand[1] - start[1], hand[2] - start[2]
-        direction = top_view_direction(start, hand)
-    ray_length = math.sqrt(rx * rx + ry * ry + rz * rz)
+    dy = hand[1] - shoulder[1]
+    reach = math.hypot(hand[0] - shoulder[0], hand[2] - shoulder[2])
+    # Positional: this runs for every arm of every body in every frame, and keyword arguments
+    # cost a third of it. The order is ArmReading's fields'.
     return ArmReading(
-        side=side,
-        present=True,
-        tracked=states == _ALL_TRACKED,
-        shoulder_y=shoulder[1],
-        dy=dy,
-        reach=reach,
-        length=straight,
-        extension=straight / bone_length if bone_length > 0.0 else 0.0,
-        elevation_deg=math.degrees(math.atan2(dy, reach)),
-        arm_direction=arm_direction,
-        direction=direction,
-        ray_origin=(start[0], start[1], start[2]),
-        ray_direction=(
-            (rx / ray_length, ry / ray_length, rz / ray_length) if ray_length > 0.0 else None
-        ),
+        side,
+        True,  # present
+        states == _ALL_TRACKED,  # tracked
+        shoulder[1],  # shoulder_y
+        dy,
+        reach,
+        straight,  # length
+        straight / bone_length if bone_length > 0.0 else 0.0,  # extension
+        math.degrees(math.atan2(dy, reach)),  # elevation_deg
+        shoulder,
+        hand,
+        start,
     )
 
 

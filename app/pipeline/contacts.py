@@ -9,6 +9,7 @@ every joint of every other body.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -32,7 +33,7 @@ def hands_touching(
         axis=-1
     )  # (M, N)
     # A hand always touches its own body: only the other bodies count.
+    rows = cast(list[list[bool]], near.tolist())
     return [
-        any(row[:owner]) or any(row[owner + 1 :])
-        for row, owner in zip(near.tolist(), owners, strict=True)
+        any(row[:owner]) or any(row[owner + 1 :]) for row, owner in zip(rows, owners, strict=True)
     ]

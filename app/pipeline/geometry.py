@@ -8,6 +8,7 @@ sensor rotated by ``yaw_deg`` clockwise on the map rotates every heading by the 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 from app.config import SpeedConfig
 
@@ -16,9 +17,7 @@ COMPASS_LABELS: tuple[str, ...] = ("N", "NE", "E", "SE", "S", "SW", "W", "NW")
 MIN_TOP_VIEW_LENGTH_M = 1e-6
 
 
-def top_view_direction(
-    start: tuple[float, float, float] | list[float], end: tuple[float, float, float] | list[float]
-) -> tuple[float, float] | None:
+def top_view_direction(start: Sequence[float], end: Sequence[float]) -> tuple[float, float] | None:
     """Equation 1: the unit (P_x, P_z) from ``start`` to ``end`` in the X–Z plane.
 
     ``None`` when the two points are (nearly) above each other, since then the line has no

@@ -14,9 +14,42 @@ from dataclasses import dataclass
 import numpy as np
 
 
-def _alpha(cutoff_hz: np.ndarray | float, dt: float) -> np.ndarray | float:
+def _alpha(cutoff_hz: np.ndarray | float, dt: np.ndarray | float) -> np.ndarray | float:
     tau = 1.0 / (2.0 * math.pi * cutoff_hz)
     return 1.0 / (1.0 + tau / dt)
+
+
+def _advance(
+    x: np.ndarray,
+    x_prev: np.ndarray,
+    dx_prev: np.ndarray,
+    dt: np.ndarray | float,
+    params: tuple[float, float, float],
+) -> tuple[np.ndarray, np.ndarray]:
+    """One filter step of ``(..., N, 3)`` joints: the new ``(x_hat, dx_hat)``.
+
+    ``dt`` is one time step for all, or an array of shape ``(..., 1, 1)``. The same code steps
+    one body and a stack of bodies, so both give the same bits. The per-joint speed and cutoff
+    are ``(..., N)`` arrays, widened to the three coordinates by a view: numpy multiplies a
+    trailing axis of length 1 element by element, several times slower.
+    """
+    min_cutoff_hz, beta, d_cutoff_hz = params
+    diff = x - x_prev
+    dx = diff / dt
+    dx_hat = dx_prev + _alpha(d_cutoff_hz, dt) * (dx - dx_prev)
+    # x² + y² + z² added in the order numpy's sum over three elements adds them, without a
+    # reduction's set-up cost.
+    squares = dx_hat * dx_hat
+    speed = np.sqrt(squares[..., 0] + squares[..., 1] + squares[..., 2])
+    joint_dt = dt[..., 0] if isinstance(dt, np.ndarray) else dt
+    alpha = _alpha(min_cutoff_hz + beta * speed, joint_dt)
+    x_hat = x_prev + alpha[..., None] * diff  # type: ignore[index]
+    # Joints that (re)appear start fresh; joints that vanished stay NaN.
+    fresh = np.isnan(x_hat)
+    if fresh.any():
+        x_hat = np.where(fresh, x, x_hat)
+        dx_hat = np.where(fresh, 0.0, dx_hat)
+    return x_hat, dx_hat
 
 
 @dataclass(slots=True, eq=False)
@@ -66,17 +99,7 @@ class OneEuroFilter:
         dt = t - self._t
         if not dt > 0.0:
             return self._x.copy()
-        x_prev, dx_prev = self._x, self._dx
-        dx = (x - x_prev) / dt
-        dx_hat = dx_prev + _alpha(self.d_cutoff_hz, dt) * (dx - dx_prev)
-        speed = np.sqrt((dx_hat * dx_hat).sum(axis=1, keepdims=True))
-        alpha = _alpha(self.min_cutoff_hz + self.beta * speed, dt)
-        x_hat = x_prev + alpha * (x - x_prev)
-        # Joints that (re)appear start fresh; joints that vanished stay NaN.
-        fresh = np.isnan(x_hat)
-        if fresh.any():
-            x_hat = np.where(fresh, x, x_hat)
-            dx_hat = np.where(fresh, 0.0, dx_hat)
+        x_hat, dx_hat = _advance(x, self._x, self._dx, dt, self.params)
         self._t, self._x, self._dx = t, x_hat, dx_hat
         return x_hat.copy()
 
@@ -168,21 +191,7 @@ def _stack_and_step(
 
 
 def _step(stack: _Stack, t: float, x: np.ndarray, dt: np.ndarray | float) -> np.ndarray:
-    """One step of the stacked filters: the same expressions as ``OneEuroFilter.__call__``,
-    broadcast over the first axis (``dt`` one time step for all, or one per member)."""
-    x_prev, dx_prev = stack.x, stack.dx
-    min_cutoff_hz, beta, d_cutoff_hz = stack.params
-    dx = (x - x_prev) / dt
-    dx_hat = dx_prev + _alpha(d_cutoff_hz, dt) * (dx - dx_prev)  # type: ignore[arg-type]
-    # x² + y² + z² added in the order numpy's sum over three elements adds them, without a
-    # reduction's set-up cost.
-    squares = dx_hat * dx_hat
-    speed = np.sqrt(squares[..., 0:1] + squares[..., 1:2] + squares[..., 2:3])
-    alpha = _alpha(min_cutoff_hz + beta * speed, dt)  # type: ignore[arg-type]
-    x_hat = x_prev + alpha * (x - x_prev)
-    fresh = np.isnan(x_hat)
-    if fresh.any():
-        x_hat = np.where(fresh, x, x_hat)
-        dx_hat = np.where(fresh, 0.0, dx_hat)
+    """One step of the stacked filters (``dt`` one time step for all, or one per member)."""
+    x_hat, dx_hat = _advance(x, stack.x, stack.dx, dt, stack.params)
     stack.t, stack.x, stack.dx = t, x_hat, dx_hat
     return x_hat.copy()

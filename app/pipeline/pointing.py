@@ -100,6 +100,11 @@ class PointingDetector:
     """When this body's last gesture ended (the last frame the gesture saw)."""
     _read: bool = False
     """Whether :meth:`read` measured the arms of the frame :meth:`update` is about to take."""
+    _in_band: dict[Side, bool] = field(default_factory=dict)
+    """Per arm, whether this frame's reading is in the band that starts a gesture."""
+    startable: tuple[Side, ...] = ()
+    """The arms that could start a gesture in the frame just read (in the band, shaped like
+    pointing, no gesture live): the hands whose contact with another body matters."""
 
     def hold_progress(self, t: float, hold_s: float) -> float:
         """How far (0..1) the most advanced hold is; 1 while pointing."""
@@ -110,30 +115,32 @@ class PointingDetector:
             return 0.0
         return min(1.0, (t - min(started)) / hold_s)
 
-    def read(self, t: float, rows: list[list[float]], tracking: list[int], ray_method: str) -> None:
+    def read(
+        self, t: float, rows: list[list[float]], tracking: list[int], det: DetectionConfig
+    ) -> None:
         """Measures both arms for this frame (and keeps their history for the rise cue).
 
         The recognizer reads every body first, so that its cross-body checks (contacts) can
-        look at the readings before :meth:`update` advances the state machine.
+        look at the readings before :meth:`update` advances the state machine. Whether each
+        arm is in the band is judged here once, for both.
         """
-        left = read_arm(rows, tracking, "left", ray_method)
-        right = read_arm(rows, tracking, "right", ray_method)
+        left = read_arm(rows, tracking, "left", det.ray_method)
+        right = read_arm(rows, tracking, "right", det.ray_method)
         self.readings = {"left": left, "right": right}
+        left_in, right_in = in_band(left, det), in_band(right, det)
+        self._in_band = {"left": left_in, "right": right_in}
+        startable: tuple[Side, ...] = ()
+        if self.gesture is None:
+            if left_in and pointing_shape(left, det):
+                startable = ("left",)
+            if right_in and pointing_shape(right, det):
+                startable = ("left", "right") if startable else ("right",)
+        self.startable = startable
         if left.present:
             self.histories["left"].add(t, left.elevation_deg, left.extension)
         if right.present:
             self.histories["right"].add(t, right.elevation_deg, right.extension)
         self._read = True
-
-    def may_start(self, side: Side, det: DetectionConfig) -> bool:
-        """Whether this arm could start a gesture this frame, so a contact would matter."""
-        reading = self.readings.get(side)
-        return (
-            self.gesture is None
-            and reading is not None
-            and in_band(reading, det)
-            and pointing_shape(reading, det)
-        )
 
     def update(
         self,
@@ -152,7 +159,7 @@ class PointingDetector:
         :meth:`read` already read this frame.
         """
         if not self._read:
-            self.read(t, rows, tracking, config.detection.ray_method)
+            self.read(t, rows, tracking, config.detection)
         self._read = False
         self._to_sensor = to_sensor
         if self.gesture is not None:
@@ -197,11 +204,11 @@ class PointingDetector:
     ) -> ArmReading | None:
         """Advances both arms' holds; returns the arm that completed (further-reaching if both)."""
         det = config.detection
-        symmetric = det.reject_symmetric and self._symmetric(config)
+        symmetric: bool | None = None  # judged once, when an arm in the band first asks
         completed: list[ArmReading] = []
         for side in SIDES:
             reading, hold = self.readings[side], self.holds[side]
-            if not in_band(reading, det):
+            if not self._in_band[side]:
                 hold.clear()
                 continue
             if hold.band_since is None:
@@ -224,6 +231,8 @@ class PointingDetector:
             # Both arms out in parallel (pushing) or a hand touching someone (a handshake) vetoes
             # the start; a brief veto, such as the other hand passing through a pushing-like pose
             # on its way up, only holds it back, a lasting one restarts the hold.
+            if symmetric is None:
+                symmetric = det.reject_symmetric and self._symmetric(config)
             if symmetric or (det.reject_contact and side in touching):
                 if hold.vetoed_since is None:
                     hold.vetoed_since = t
@@ -252,7 +261,8 @@ class PointingDetector:
                 continue
             completed.append(reading)
         if not completed:
-            holding = any(h.hold_since is not None for h in self.holds.values())
+            holds = self.holds
+            holding = holds["left"].hold_since is not None or holds["right"].hold_since is not None
             self.phase = "holding" if holding else "idle"
             return None
         return max(completed, key=lambda r: r.reach)

@@ -124,16 +124,20 @@ class Recognizer:
         self._t = t
         transitions: dict[str, Transition] = {}
         tracks = []
+        filtering = self._config.filter.enabled
         for body in frame.bodies:
             track = self._tracks.get(body.id)
             if track is None:
                 track = self._tracks[body.id] = BodyTrack(body.id, t, t)
+            if filtering and track.filter is None:
+                track.filter = OneEuroFilter()
+                self._tune(track.filter)
             tracks.append(track)
         self._observe(tracks, frame.bodies, t)
         self._level_tracks(t, tracks)
-        ray_method = self._config.detection.ray_method
+        det = self._config.detection
         for track in tracks:
-            track.detector.read(t, track.rows, track.states, ray_method)
+            track.detector.read(t, track.rows, track.states, det)
         contacts = self._contacts(tracks)
         for track in tracks:
             transition = self._detect(track, t, contacts.get(track.id, frozenset()))
@@ -142,7 +146,8 @@ class Recognizer:
 
         events: list[Event] = []
         seen = {body.id for body in frame.bodies}
-        self._expire(t, seen, events)
+        if len(seen) < len(self._tracks):  # some body is out of view
+            self._expire(t, seen, events)
         self._bound_tracks(t, seen, events)
         if self._operator is not None:
             transition = transitions.get(self._operator)
@@ -196,11 +201,7 @@ class Recognizer:
     def _observe(self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float) -> None:
         """Filters the bodies' joints (all together) and judges whether each is a person."""
         config = self._config
-        if config.filter.enabled:
-            for track in tracks:
-                if track.filter is None:
-                    track.filter = OneEuroFilter()
-                    self._tune(track.filter)
+        if config.filter.enabled:  # process gave every track its filter
             filters = [track.filter for track in tracks if track.filter is not None]
             filtered = filter_together(filters, t, [body.joints for body in bodies])
         else:

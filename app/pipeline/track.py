@@ -20,10 +20,7 @@ from app.pipeline.pointing import PointingDetector, Side
 from app.pipeline.skeleton import Joint
 from app.pipeline.views import BodyView
 
-_HANDS: tuple[tuple[Side, int], ...] = (
-    ("left", int(Joint.HandLeft)),
-    ("right", int(Joint.HandRight)),
-)
+_HAND: dict[Side, int] = {"left": int(Joint.HandLeft), "right": int(Joint.HandRight)}
 
 
 @dataclass(slots=True)
@@ -77,10 +74,7 @@ def touching_hands(
     # A contact only matters to a hand that could start a gesture now (in the band, shaped
     # like pointing, its body not pointing already); most frames have none.
     candidates: list[tuple[int, Side, int]] = [
-        (i, side, hand)
-        for i, tr in enumerate(people)
-        for side, hand in _HANDS
-        if tr.detector.may_start(side, det)
+        (i, side, _HAND[side]) for i, tr in enumerate(people) for side in tr.detector.startable
     ]
     if not candidates:
         return {}
