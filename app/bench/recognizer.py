@@ -62,35 +62,41 @@ def bench_recognizer(
 ) -> dict:
     """``{"bodies_1": {...}, "bodies_6": {...}}`` with frames_per_s, p50_us, p99_us.
 
-    Each pass replays the whole stream through a fresh recognizer state. ``frames_per_s`` is
-    the fastest pass and ``frames_per_s_median`` the median one; the latency percentiles are
-    over every frame of every pass, so they keep the machine's bursts. The garbage collector
-    stays on: a user's process runs with it, pauses included.
+    Each pass replays the whole stream through a fresh recognizer state. The passes of the two
+    body counts take turns (1, 6, 1, 6, ...), so that a burst of another job on this shared
+    machine falls on both rather than on one, and their ratio compares like with like.
+    ``frames_per_s`` is the fastest pass and ``frames_per_s_median`` the median one; the latency
+    percentiles are over every frame of every pass, so they keep the machine's bursts. The
+    garbage collector stays on: a user's process runs with it, pauses included.
     """
-    results = {}
-    for bodies in (1, 6):
-        frames = synthetic_stream(bodies, seconds)
-        recognizer = Recognizer(config or PointbotConfig())
-        for frame in frames[:30]:  # warm up caches and lazily created state
-            recognizer.process(frame)
-        latencies = np.empty((passes, len(frames)))
-        totals = []
-        clock = time.perf_counter
-        for p in range(passes):
+    counts = (1, 6)
+    streams = {bodies: synthetic_stream(bodies, seconds) for bodies in counts}
+    recognizers = {bodies: Recognizer(config or PointbotConfig()) for bodies in counts}
+    for bodies in counts:
+        for frame in streams[bodies][:30]:  # warm up caches and lazily created state
+            recognizers[bodies].process(frame)
+    latencies = {bodies: np.empty((passes, len(streams[bodies]))) for bodies in counts}
+    totals: dict[int, list[float]] = {bodies: [] for bodies in counts}
+    clock = time.perf_counter
+    for p in range(passes):
+        for bodies in counts:
+            recognizer, row = recognizers[bodies], latencies[bodies][p]
             recognizer.reset()
-            row = latencies[p]
             start = clock()
-            for i, frame in enumerate(frames):
+            for i, frame in enumerate(streams[bodies]):
                 before = clock()
                 recognizer.process(frame)
                 row[i] = clock() - before
-            totals.append(clock() - start)
+            totals[bodies].append(clock() - start)
+    results = {}
+    for bodies in counts:
+        frames = len(streams[bodies])
         results[f"bodies_{bodies}"] = {
-            "frames": len(frames),
-            "frames_per_s": round(len(frames) / min(totals), 1),
-            "frames_per_s_median": round(len(frames) / statistics.median(totals), 1),
-            "p50_us": round(float(np.percentile(latencies, 50)) * 1e6, 1),
-            "p99_us": round(float(np.percentile(latencies, 99)) * 1e6, 1),
+            "frames": frames,
+            "frames_per_s": round(frames / min(totals[bodies]), 1),
+            "frames_per_s_median": round(frames / statistics.median(totals[bodies]), 1),
+            "p50_us": round(float(np.percentile(latencies[bodies], 50)) * 1e6, 1),
+            "p99_us": round(float(np.percentile(latencies[bodies], 99)) * 1e6, 1),
             "passes": passes,
             "gc": "on",
         }

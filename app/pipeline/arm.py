@@ -42,13 +42,10 @@ class ArmReading:
     """Shoulder, elbow, wrist and hand (and the ray's start) are all delivered (state > 0)."""
     tracked: bool
     """All of them are in state TRACKED, not merely inferred."""
-    shoulder_y: float = math.nan
     dy: float = math.nan
     """Hand height minus shoulder height (m)."""
     reach: float = 0.0
     """Top-view shoulder→hand distance (m)."""
-    length: float = 0.0
-    """Straight shoulder→hand distance (m)."""
     extension: float = 0.0
     """Straight shoulder→hand distance over the arm's length along its bones (1: straight)."""
     elevation_deg: float = math.nan
@@ -59,6 +56,11 @@ class ArmReading:
     """The configured ray's start joint (the shoulder by default); all three are [x, y, z]."""
     _arm_direction: tuple[float, float] | None = field(default=_UNSET, init=False, repr=False)
     _direction: tuple[float, float] | None = field(default=_UNSET, init=False, repr=False)
+
+    @property
+    def shoulder_y(self) -> float:
+        """The shoulder's height (m); NaN when the arm is not seen."""
+        return self.shoulder[1] if self.present else math.nan
 
     @property
     def arm_direction(self) -> tuple[float, float] | None:
@@ -143,10 +145,8 @@ def read_arm(
         side,
         True,  # present
         states == _ALL_TRACKED,  # tracked
-        shoulder[1],  # shoulder_y
         dy,
         reach,
-        straight,  # length
         straight / bone_length if bone_length > 0.0 else 0.0,  # extension
         math.degrees(math.atan2(dy, reach)),  # elevation_deg
         shoulder,

@@ -68,19 +68,48 @@ class OneEuroFilter:
     """Filters ``(N, 3)`` joint arrays sampled at increasing times; NaN joints reset their state."""
 
     def __init__(self, min_cutoff_hz: float = 1.5, beta: float = 10.0, d_cutoff_hz: float = 1.0):
-        self.min_cutoff_hz = min_cutoff_hz
-        self.beta = beta
-        self.d_cutoff_hz = d_cutoff_hz
+        self._stack: _Stack | None = None
+        """When set, this filter's state is a row of the stack (see :func:`filter_together`)."""
+        self._params = (min_cutoff_hz, beta, d_cutoff_hz)
         self._t: float | None = None
         self._x: np.ndarray | None = None
         self._dx: np.ndarray | None = None
-        self._stack: _Stack | None = None
-        """When set, this filter's state is a row of the stack (see :func:`filter_together`)."""
         self._row = 0
 
     @property
     def params(self) -> tuple[float, float, float]:
-        return self.min_cutoff_hz, self.beta, self.d_cutoff_hz
+        """``(min_cutoff_hz, beta, d_cutoff_hz)``."""
+        return self._params
+
+    @property
+    def min_cutoff_hz(self) -> float:
+        return self._params[0]
+
+    @min_cutoff_hz.setter
+    def min_cutoff_hz(self, value: float) -> None:
+        self._retune((value, self._params[1], self._params[2]))
+
+    @property
+    def beta(self) -> float:
+        return self._params[1]
+
+    @beta.setter
+    def beta(self, value: float) -> None:
+        self._retune((self._params[0], value, self._params[2]))
+
+    @property
+    def d_cutoff_hz(self) -> float:
+        return self._params[2]
+
+    @d_cutoff_hz.setter
+    def d_cutoff_hz(self, value: float) -> None:
+        self._retune((self._params[0], self._params[1], value))
+
+    def _retune(self, params: tuple[float, float, float]) -> None:
+        """New parameters; a filter tuned apart from its stack steps on its own from now on."""
+        if params != self._params:
+            self._unstack()
+            self._params = params
 
     def value(self) -> np.ndarray | None:
         """A copy of the last filtered joints (``None`` before the first sample)."""
@@ -138,8 +167,7 @@ def filter_together(filters: list[OneEuroFilter], t: float, xs: list[np.ndarray]
     if (
         stack is not None
         and t > stack.t
-        and stack.members == tuple(filters)
-        and all(f.params == stack.params for f in filters)
+        and stack.members == tuple(filters)  # retuning a member unstacks it
     ):
         x = np.array(xs)
         if x.shape == stack.x.shape:

@@ -80,10 +80,13 @@ def _clear_bands(
 
 
 def implausibilities(
-    joints: np.ndarray, tracking: np.ndarray, rows: list[list[list[float]]], config: BodyConfig
+    joints: np.ndarray,
+    states: list[list[int]],
+    rows: list[list[list[float]]],
+    config: BodyConfig,
 ) -> list[str | None]:
-    """:func:`implausibility` for several bodies at once (``(B, 25, 3)`` joints, ``(B, 25)``
-    tracking, the joints as lists), with the same verdicts and reasons.
+    """:func:`implausibility` for several bodies at once (``(B, 25, 3)`` joints, each body's
+    tracking states and its joints as lists), with the same verdicts and reasons.
 
     All bodies' torso and arm bones are measured in one array pass; a body whose every length
     lies clearly inside its limits (or is missing) and that has enough tracked joints is
@@ -91,8 +94,10 @@ def implausibilities(
     """
     ends = joints[:, _BONE_ENDS]
     offsets = ends[:, :_BONES] - ends[:, _BONES:]  # (B, 5, 3)
-    squared = (offsets * offsets).sum(axis=2).tolist()  # (B, 5), NaN where a joint is absent
-    counts = (tracking == TRACKED).sum(axis=1).tolist()
+    squares = offsets * offsets
+    # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up.
+    squared = (squares[..., 0] + squares[..., 1] + squares[..., 2]).tolist()  # NaN: absent
+    counts = [body_states.count(TRACKED) for body_states in states]
     t_low, t_high, b_low, b_high = _clear_bands(
         config.min_torso_m, config.max_torso_m, config.min_arm_bone_m, config.max_arm_bone_m
     )

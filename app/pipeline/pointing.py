@@ -39,6 +39,7 @@ from app.pipeline.geometry import (
     spread_from_mean_deg,
 )
 from app.pipeline.gesture import Gesture, Transition
+from app.pipeline.hold import ArmHold
 from app.pipeline.skeleton import NOT_TRACKED
 
 SIDES: tuple[Side, Side] = ("left", "right")
@@ -54,39 +55,12 @@ _EXTENSION_HYSTERESIS = 0.1
 
 
 @dataclass(slots=True)
-class _ArmHold:
-    band_since: float | None = None
-    hold_since: float | None = None
-    vetoed_since: float | None = None
-    sum_x: float = 0.0
-    sum_z: float = 0.0
-    late_x: float = 0.0
-    late_z: float = 0.0
-    """Sum of the directions over the hold's last ``_LATE_WINDOW_S``: the gesture's start."""
-    frames: int = 0
-    tracked_frames: int = 0
-    rose: bool | None = None
-    """Whether the arm swung up into this pose (None: not judged yet)."""
-
-    def clear(self) -> None:
-        self.band_since = self.hold_since = self.vetoed_since = None
-        self.rose = None
-
-    def start(self, t: float, direction: tuple[float, float]) -> None:
-        self.hold_since = t
-        self.vetoed_since = None
-        self.sum_x, self.sum_z = direction
-        self.late_x = self.late_z = 0.0
-        self.frames = self.tracked_frames = 0
-
-
-@dataclass(slots=True)
 class PointingDetector:
     """Per-body detector; ``update`` is called once per frame with that body's joints."""
 
     phase: Phase = "idle"
     gesture: Gesture | None = None
-    holds: dict[Side, _ArmHold] = field(default_factory=lambda: {s: _ArmHold() for s in SIDES})
+    holds: dict[Side, ArmHold] = field(default_factory=lambda: {s: ArmHold() for s in SIDES})
     readings: dict[Side, ArmReading] = field(default_factory=dict)
     histories: dict[Side, ArmHistory] = field(
         default_factory=lambda: {s: ArmHistory() for s in SIDES}
@@ -203,6 +177,11 @@ class PointingDetector:
         self, t: float, implausible: str | None, touching: frozenset[Side], config: PointbotConfig
     ) -> ArmReading | None:
         """Advances both arms' holds; returns the arm that completed (further-reaching if both)."""
+        if not (self._in_band["left"] or self._in_band["right"]):  # arms down: nothing held
+            self.holds["left"].clear()
+            self.holds["right"].clear()
+            self.phase = "idle"
+            return None
         det = config.detection
         symmetric: bool | None = None  # judged once, when an arm in the band first asks
         completed: list[ArmReading] = []
@@ -382,7 +361,7 @@ class PointingDetector:
             gesture.ray_origin = rotate(self._to_sensor, reading.ray_origin)
             gesture.ray_direction = rotate(self._to_sensor, reading.ray_direction)
 
-    def _rose(self, side: Side, hold: _ArmHold, reading: ArmReading, det: DetectionConfig) -> bool:
+    def _rose(self, side: Side, hold: ArmHold, reading: ArmReading, det: DetectionConfig) -> bool:
         """Judged once per hold: did the arm swing up straight into its pose?"""
         if hold.rose is None:
             assert hold.hold_since is not None

@@ -55,6 +55,7 @@ EVENT_TYPES: tuple[str, ...] = (
     "tracking_lost",
 )
 """The ``type`` of every event the recognizer emits."""
+_NO_CONTACT: frozenset[Side] = frozenset()
 
 
 class Recognizer:
@@ -139,8 +140,17 @@ class Recognizer:
         for track in tracks:
             track.detector.read(t, track.rows, track.states, det)
         contacts = self._contacts(tracks)
+        config, to_sensor = self._config, self._leveler.to_sensor
         for track in tracks:
-            transition = self._detect(track, t, contacts.get(track.id, frozenset()))
+            transition = track.detector.update(
+                t,
+                track.rows,
+                track.states,
+                track.rejected,
+                config,
+                contacts.get(track.id, _NO_CONTACT),
+                to_sensor,
+            )
             if transition is not None:
                 transitions[track.id] = transition
 
@@ -175,7 +185,7 @@ class Recognizer:
         pose = self._pose[1]
         out: list[Event] = []
         for event in events:
-            track = self._tracks.get(str(event.get("body_id")))
+            track = self._tracks.get(str(getattr(event, "body_id", None)))
             joints = track.joints if track is not None else None
             fields = map_fields(event, pose, joints, config.detection.ray_method)
             out.append(dataclasses.replace(event, **fields))
@@ -214,21 +224,16 @@ class Recognizer:
         level = self._leveler.rotation
         levelled = filtered @ level.T if level is not None and bodies else filtered
         joints_rows = levelled.tolist()  # (B, 25, 3) as lists in one call, for the detectors
-        states_rows: list[list[int]] | None = None
+        states_rows: list[list[int]] = [body.tracking.tolist() for body in bodies]
         if not config.body.check_plausibility:
             verdicts: list[str | None] = [None] * len(tracks)
         elif len(tracks) > 1:  # one array pass for the crowd
-            tracking = np.array([body.tracking for body in bodies])
-            verdicts = implausibilities(levelled, tracking, joints_rows, config.body)
-            states_rows = tracking.tolist()
+            verdicts = implausibilities(levelled, states_rows, joints_rows, config.body)
         else:
-            states_rows = [body.tracking.tolist() for body in bodies]
             verdicts = [
                 implausibility(rows, count_tracked(states), config.body)
                 for rows, states in zip(joints_rows, states_rows, strict=True)
             ]
-        if states_rows is None:
-            states_rows = [body.tracking.tolist() for body in bodies]
         for track, body, joints, rows, states, verdict in zip(
             tracks, bodies, filtered, joints_rows, states_rows, verdicts, strict=True
         ):
@@ -257,17 +262,6 @@ class Recognizer:
                 tr.rows = (
                     (tr.joints @ level.T).tolist() if level is not None else tr.joints.tolist()
                 )
-
-    def _detect(self, track: BodyTrack, t: float, touching: frozenset[Side]) -> Transition | None:
-        return track.detector.update(
-            t,
-            track.rows,
-            track.states,
-            track.rejected,
-            self._config,
-            touching,
-            self._leveler.to_sensor,
-        )
 
     def _contacts(self, tracks: list[BodyTrack]) -> dict[str, frozenset[Side]]:
         """Which hands of each body touch another plausible body (handshakes, handing over)."""

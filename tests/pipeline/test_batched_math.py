@@ -42,11 +42,11 @@ def _hands_touching_as_before(joints, owners, hands, distance_m):
     return (nearest < distance_m**2).any(axis=-1).tolist()
 
 
-def _each_alone(joints, tracking, rows, config):
+def _each_alone(joints, states, rows, config):
     """Plausibility as it was: each body judged on its own."""
     return [
-        implausibility(body_rows, count_tracked(states.tolist()), config)
-        for body_rows, states in zip(rows, tracking, strict=True)
+        implausibility(body_rows, count_tracked(body_states), config)
+        for body_rows, body_states in zip(rows, states, strict=True)
     ]
 
 
@@ -126,6 +126,30 @@ def test_batched_filter_matches_each_filter_with_gaps_and_missing_joints() -> No
     assert kept is not None and not np.any(kept == 99.0)
 
 
+def test_a_filter_retuned_or_stepped_alone_leaves_its_stack() -> None:
+    """The stacked state is reused frame after frame; retuning one member, or stepping it on its
+    own, must not leave the others (or it) with stale state."""
+    rng = np.random.default_rng(2)
+    alone = [OneEuroFilter() for _ in range(3)]
+    together = [OneEuroFilter() for _ in range(3)]
+    for k in range(90):
+        t = k / 30.0
+        xs = [rng.normal(size=(25, 3)) for _ in range(3)]
+        if k == 30:
+            alone[1].beta = together[1].beta = 2.0
+        if k == 60:
+            alone[2].min_cutoff_hz = together[2].min_cutoff_hz = 0.5
+        if k == 45:  # one member filtered on its own for a frame, the others not at all
+            expected_alone = alone[0](t, xs[0])
+            assert np.array_equal(together[0](t, xs[0]), expected_alone)
+            continue
+        expected = [f(t, x) for f, x in zip(alone, xs, strict=True)]
+        got = filter_together(together, t, xs)
+        for a, b in zip(expected, got, strict=True):
+            assert np.array_equal(a, b)
+    assert together[1].params == (1.5, 2.0, 1.0)
+
+
 def test_batched_plausibility_gives_the_same_verdicts_and_reasons() -> None:
     """Bodies scaled so that bones land on, just inside and just outside every limit."""
     config = PointbotConfig().body
@@ -147,7 +171,7 @@ def test_batched_plausibility_gives_the_same_verdicts_and_reasons() -> None:
     edge[3] = edge[0] + np.array([0.0, config.max_torso_m, 0.0])
     joints.append(edge)
     tracking.append(tracking[0])
-    stacked, states = np.array(joints), np.array(tracking)
+    stacked, states = np.array(joints), np.array(tracking).tolist()
     rows = stacked.tolist()
     got = implausibilities(stacked, states, rows, config)
     assert got == _each_alone(stacked, states, rows, config)

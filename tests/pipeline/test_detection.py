@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from app.config import PointbotConfig, preset_config
+from app.pipeline.pointing import PointingDetector
 from app.pipeline.recognizer import Recognizer
 from app.pipeline.skeleton import Body, Frame, Joint
 from tests.poses import (
@@ -452,3 +453,23 @@ def test_switching_arms_right_after_a_gesture_needs_no_fresh_rise() -> None:
     assert [e["arm"] for e in started] == ["right", "left"]
     # The same unfolding with no gesture before it is what a push looks like.
     assert of_type(run(hold_sequence(unfold_only, 4.0), "robust"), "pointing_started") == []
+
+
+def test_a_detector_updated_without_a_separate_read_reads_its_arms_itself() -> None:
+    """The recognizer reads every body before its contact check; a detector driven on its own
+    (update alone) must come to the same gesture at the same frame."""
+    config = preset_config("robust")
+    frames = hold_sequence(pointing_from(0.5, heading=45.0), 2.5)
+    alone, read_first = PointingDetector(), PointingDetector()
+    kinds_alone, kinds_read = [], []
+    for frame in frames:
+        body = frame.bodies[0]
+        rows, states = body.joints.tolist(), body.tracking.tolist()
+        a = alone.update(frame.t, rows, states, None, config)
+        read_first.read(frame.t, rows, states, config.detection)
+        b = read_first.update(frame.t, rows, states, None, config)
+        kinds_alone.append(None if a is None else (a.kind, a.gesture.heading_deg))
+        kinds_read.append(None if b is None else (b.kind, b.gesture.heading_deg))
+    assert kinds_alone == kinds_read
+    started = [k for k in kinds_alone if k is not None and k[0] == "started"]
+    assert len(started) == 1 and started[0][1] == pytest.approx(45.0, abs=1.0)
