@@ -50,7 +50,6 @@ SPINE_LENGTH_M = (0.25, 0.85)
 
 _SPINE_BASE = int(Joint.SpineBase)
 _SPINE_SHOULDER = int(Joint.SpineShoulder)
-_SPINE_ENDS = [_SPINE_BASE, _SPINE_SHOULDER]
 _MIN_COS_TILT = math.cos(math.radians(MAX_TILT_DEG))
 _MIN_COS_OUTLIER = math.cos(math.radians(OUTLIER_DEG))
 #: The rotation is recomputed when the up it was made for moves by more than ~0.1°.
@@ -168,10 +167,10 @@ def spines_of(
 ) -> list[tuple[list[float], list[float]]]:
     """The camera-space (SpineBase, SpineShoulder) of every kept body whose two spine joints
     are really tracked; ``joints`` is ``(B, 25, 3)``, ``states`` and ``keep`` one per body."""
-    ends = joints[:, _SPINE_ENDS].tolist()  # one call for every body
+    bases, tops = joints[:, _SPINE_BASE].tolist(), joints[:, _SPINE_SHOULDER].tolist()
     return [
         (base, top)
-        for (base, top), body_states, kept in zip(ends, states, keep, strict=True)
+        for base, top, body_states, kept in zip(bases, tops, states, keep, strict=True)
         if kept
         and body_states[_SPINE_BASE] == TRACKED
         and body_states[_SPINE_SHOULDER] == TRACKED

@@ -15,8 +15,10 @@ import numpy as np
 
 
 def _alpha(cutoff_hz: np.ndarray | float, dt: np.ndarray | float) -> np.ndarray | float:
-    tau = 1.0 / (2.0 * math.pi * cutoff_hz)
-    return 1.0 / (1.0 + tau / dt)
+    """The smoothing factor ``1 / (1 + tau / dt)``, ``tau = 1 / (2 pi cutoff)``, written as
+    ``cutoff / (cutoff + 1 / (2 pi dt))``: two array operations instead of five when the
+    cutoff is a per-joint array and ``dt`` one step for all."""
+    return cutoff_hz / (cutoff_hz + 1.0 / (2.0 * math.pi * dt))
 
 
 def _advance(
