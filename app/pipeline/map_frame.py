@@ -18,7 +18,7 @@ its view axis (positive: clockwise seen from behind the sensor).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -123,22 +123,30 @@ def map_ray(
     Plain float arithmetic on three-vectors: every emitted event pays this, and a dozen tiny
     numpy calls cost more than the sums themselves.
     """
-    ox, oy, oz = (float(v) for v in origin)
-    dx, dy, dz = (float(v) for v in direction)
-    if not all(math.isfinite(v) for v in (ox, oy, oz, dx, dy, dz)):
+    ox, oy, oz = float(origin[0]), float(origin[1]), float(origin[2])
+    dx, dy, dz = float(direction[0]), float(direction[1]), float(direction[2])
+    if not all(map(math.isfinite, (ox, oy, oz, dx, dy, dz))):
         return None
     n = math.sqrt(dx * dx + dy * dy + dz * dz)
     if n < 1e-9:
         return None
     dx, dy, dz = dx / n, dy / n, dz / n
-    rotation, position = pose.rotation.tolist(), pose.position.tolist()
-    mo = [r[0] * ox + r[1] * oy + r[2] * oz + p for r, p in zip(rotation, position, strict=True)]
-    md = [r[0] * dx + r[1] * dy + r[2] * dz for r in rotation]
+    (r0, r1, r2), (px, py, pz) = pose.rotation.tolist(), pose.position.tolist()
+    mo = (
+        r0[0] * ox + r0[1] * oy + r0[2] * oz + px,
+        r1[0] * ox + r1[1] * oy + r1[2] * oz + py,
+        r2[0] * ox + r2[1] * oy + r2[2] * oz + pz,
+    )
+    md = (
+        r0[0] * dx + r0[1] * dy + r0[2] * dz,
+        r1[0] * dx + r1[1] * dy + r1[2] * dz,
+        r2[0] * dx + r2[1] * dy + r2[2] * dz,
+    )
     floor_len = math.hypot(md[0], md[1])
     fields: dict[str, Any] = {
         "map_ray": Ray(
-            origin=_vector3(round(v, 4) for v in mo),
-            direction=_vector3(round(v, 5) for v in md),
+            origin=(round(mo[0], 4), round(mo[1], 4), round(mo[2], 4)),
+            direction=(round(md[0], 5), round(md[1], 5), round(md[2], 5)),
         )
     }
     hit = floor_hit(mo, md)
@@ -148,11 +156,6 @@ def map_ray(
         fields["map_direction"] = (round(md[0] / floor_len, 5), round(md[1] / floor_len, 5))
         fields["map_heading_deg"] = round(map_heading_deg(md[0], md[1]), 3)
     return fields
-
-
-def _vector3(values: Iterable[float]) -> tuple[float, float, float]:
-    x, y, z = values
-    return x, y, z
 
 
 #: The joints the ray starts at, per ``detection.ray_method`` and arm.
