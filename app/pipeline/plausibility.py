@@ -26,7 +26,8 @@ _ARM_BONES: tuple[tuple[str, Joint, Joint], ...] = (
 def implausibility(rows: list[list[float]], tracked_count: int, config: BodyConfig) -> str | None:
     """Why this skeleton is not a plausible person, or ``None`` if it is.
 
-    ``rows`` are the 25 joints as Python lists (NaN where absent) and ``tracked_count`` the number
+    ``rows`` are the joints as Python lists (NaN where absent; the first
+    :data:`~app.pipeline.arm.ROW_JOINTS` suffice) and ``tracked_count`` the number
     of joints in state :data:`~app.pipeline.skeleton.TRACKED`.
     """
     if tracked_count < config.min_tracked_joints:

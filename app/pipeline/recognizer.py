@@ -31,6 +31,7 @@ import dataclasses
 import numpy as np
 
 from app.config import PointbotConfig
+from app.pipeline.arm import ROW_JOINTS
 from app.pipeline.events import (
     OperatorChanged,
     RecognizerEvent,
@@ -211,6 +212,9 @@ class Recognizer:
     def _observe(self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float) -> None:
         """Filters the bodies' joints (all together) and judges whether each is a person."""
         config = self._config
+        if not bodies:
+            self._joints = np.empty((0, 25, 3))
+            return
         if config.filter.enabled:  # process gave every track its filter
             filters = [track.filter for track in tracks if track.filter is not None]
             filtered = filter_together(filters, t, [body.joints for body in bodies])
@@ -222,8 +226,9 @@ class Recognizer:
         # Levelled by the rotation in force (the tilt estimate moves slowly); _level_tracks
         # redoes it in the rare frame where the rotation changes. Plausibility is rotation-free.
         level = self._leveler.rotation
-        levelled = filtered @ level.T if level is not None and bodies else filtered
-        joints_rows = levelled.tolist()  # (B, 25, 3) as lists in one call, for the detectors
+        read = filtered[:, :ROW_JOINTS]
+        levelled = read @ level.T if level is not None else read
+        joints_rows = levelled.tolist()  # (B, ROW_JOINTS, 3) as lists in one call
         states_rows: list[list[int]] = [body.tracking.tolist() for body in bodies]
         if not config.body.check_plausibility:
             verdicts: list[str | None] = [None] * len(tracks)
@@ -259,9 +264,8 @@ class Recognizer:
             return
         for tr in tracks:
             if tr.joints is not None:
-                tr.rows = (
-                    (tr.joints @ level.T).tolist() if level is not None else tr.joints.tolist()
-                )
+                read = tr.joints[:ROW_JOINTS]
+                tr.rows = (read @ level.T).tolist() if level is not None else read.tolist()
 
     def _contacts(self, tracks: list[BodyTrack]) -> dict[str, frozenset[Side]]:
         """Which hands of each body touch another plausible body (handshakes, handing over)."""

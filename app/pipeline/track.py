@@ -36,7 +36,8 @@ class BodyTrack:
     """The joints the detector saw last (filtered when the filter is on)."""
     tracking: np.ndarray | None = None
     rows: list[list[float]] = field(default_factory=list)
-    """``joints`` as Python lists, for the detector's scalar arithmetic."""
+    """The first ``ROW_JOINTS`` of ``joints`` (levelled) as Python lists, for the detector's
+    scalar arithmetic."""
     states: list[int] = field(default_factory=list)
     rejected: str | None = None
     """Why the skeleton is not a plausible person (``None``: it is)."""

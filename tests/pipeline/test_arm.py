@@ -7,7 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from app.pipeline.arm import read_arm
+from app.config import PointbotConfig
+from app.pipeline.arm import ROW_JOINTS, read_arm
+from app.pipeline.plausibility import implausibility
 from app.pipeline.skeleton import INFERRED, NOT_TRACKED, TRACKED, Joint
 
 SHOULDER = (0.20, 1.40, 2.50)
@@ -80,3 +82,25 @@ def test_an_arm_straight_up_has_no_floor_direction() -> None:
     reading = read_arm(rows, [TRACKED] * 25, "right", "shoulder-hand")
     assert reading.present and reading.elevation_deg == pytest.approx(90.0)
     assert reading.direction is None and reading.arm_direction is None
+
+
+def test_the_rows_the_recognizer_keeps_hold_every_joint_a_reading_needs() -> None:
+    """Bodies keep only their first ROW_JOINTS joints as lists; every reading (and the
+    plausibility check) must come out the same from them as from the whole skeleton."""
+    rows, states = _rows(), [TRACKED] * 25
+    for side in ("left", "right"):
+        for method in ("shoulder-hand", "head-hand", "elbow-hand"):
+            whole = read_arm(rows, states, side, method)
+            kept = read_arm(rows[:ROW_JOINTS], states, side, method)
+            assert (kept.dy, kept.reach, kept.extension, kept.elevation_deg) == (
+                whole.dy,
+                whole.reach,
+                whole.extension,
+                whole.elevation_deg,
+            )
+            assert kept.direction == whole.direction and kept.ray_origin == whole.ray_origin
+    config = PointbotConfig().body
+    assert implausibility(rows[:ROW_JOINTS], 25, config) == implausibility(rows, 25, config)
+    rows[Joint.ElbowRight] = [5.0, 5.0, 5.0]  # an impossible arm, judged from the kept rows
+    reason = implausibility(rows[:ROW_JOINTS], 25, config)
+    assert reason is not None and reason == implausibility(rows, 25, config)
