@@ -238,7 +238,7 @@ def bench_markdown(bench: dict[str, Any]) -> str:
         add("memory", "growth (MB per simulated minute)", r["growth_per_min_mb"])
     if "cli" in bench:
         r = bench["cli"]
-        add("cli", "`pointbot --help` / `import typer, rich` wall s (median)",
+        add("cli", "`pointbot --help` / `import typer, rich` wall s (fastest run)",
             f"{r['help_s']} / {r['import_typer_rich_s']}")  # fmt: skip
     for name, goal in bench.get("goals", {}).items():
         if "/" in name or name == "cli.help_over_import":  # the ratios within the run
