@@ -24,9 +24,9 @@ ARM: dict[Side, tuple[int, int, int, int]] = {
     "right": (Joint.ShoulderRight, Joint.ElbowRight, Joint.WristRight, Joint.HandRight),
 }
 HEAD = int(Joint.Head)
-#: The rows a body's joints are read from hold Kinect v2's first joints, SpineBase to HandRight:
-#: every joint the arm readings, the speed hand and the plausibility check look at, and half the
-#: skeleton (half the floats to make, for every body in every frame).
+#: How many of a body's joints (Kinect v2's order: SpineBase to HandRight) are kept as lists for
+#: the scalar checks: every joint the arm readings, the speed hand and the plausibility check look
+#: at. Half the skeleton, so half the floats to make for every body in every frame.
 ROW_JOINTS = int(Joint.HandRight) + 1
 
 
