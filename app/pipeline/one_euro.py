@@ -76,7 +76,6 @@ class OneEuroFilter:
         self._t: float | None = None
         self._x: np.ndarray | None = None
         self._dx: np.ndarray | None = None
-        self._row = 0
 
     @property
     def params(self) -> tuple[float, float, float]:
@@ -215,8 +214,8 @@ def _stack_and_step(
     dx_prev = np.array([f._dx for f in group])
     dt = np.array([t - f._t for f in group])[:, None, None]  # type: ignore[operator]
     stack = _Stack(tuple(group), params, t, x_prev, dx_prev)
-    for k, f in enumerate(group):
-        f._stack, f._row = stack, k
+    for f in group:
+        f._stack = stack
     return _step(stack, t, x, dt)
 
 
