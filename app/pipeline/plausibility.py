@@ -86,8 +86,9 @@ def implausibilities(
     rows: list[list[list[float]]],
     config: BodyConfig,
 ) -> list[str | None]:
-    """:func:`implausibility` for several bodies at once (``(B, 25, 3)`` joints, each body's
-    tracking states and its joints as lists), with the same verdicts and reasons.
+    """:func:`implausibility` for several bodies at once (``(B, J, 3)`` joints, the first
+    :data:`~app.pipeline.arm.ROW_JOINTS` or all 25; each body's tracking states; its joints as
+    lists), with the same verdicts and reasons.
 
     All bodies' torso and arm bones are measured in one array pass; a body whose every length
     lies clearly inside its limits (or is missing) and that has enough tracked joints is
