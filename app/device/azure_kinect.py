@@ -28,7 +28,7 @@ from app.device.joint_sets import (
     target_index,
     to_kinect_v2_space,
 )
-from app.device.source import Clock, RateMeter, SourceStatus
+from app.device.source import Clock, SourceCounters, SourceStatus
 from app.pipeline.skeleton import NUM_JOINTS, Body, Frame
 
 AZURE_JOINT_COUNT = len(AZURE_KINECT_JOINTS)
@@ -88,10 +88,7 @@ class AzureKinectSource:
         self._tracker: Any = None
         self._running = False
         self._connected = False
-        self._rate = RateMeter()
-        self._frames = 0
-        self._errors = 0
-        self._last_error: str | None = None
+        self._counts = SourceCounters()
         self._t0_usec: int | None = None
         self._last_t = -np.inf
 
@@ -122,8 +119,7 @@ class AzureKinectSource:
                 self._fail(f"Azure Kinect could not be started: {type(error).__name__}: {error}")
 
     def _fail(self, message: str) -> None:
-        self._errors += 1
-        self._last_error = message
+        self._counts.error(message)
         self._connected = False
 
     def stop(self) -> None:
@@ -136,7 +132,7 @@ class AzureKinectSource:
                     if handle is not None and hasattr(handle, method):
                         getattr(handle, method)()
                 except Exception as error:  # a failing SDK must not fail shutdown
-                    self._last_error = f"while stopping: {error}"
+                    self._counts.last_error = f"while stopping: {error}"
             self._tracker = self._device = None
 
     def read(self, timeout: float | None = None) -> Frame | None:
@@ -154,11 +150,9 @@ class AzureKinectSource:
             body_frame = self._tracker.update(timeout_in_ms=timeout_ms)
             frame = self._convert(body_frame)
         except Exception as error:
-            self._errors += 1
-            self._last_error = f"Azure Kinect read failed: {type(error).__name__}: {error}"
+            self._counts.error(f"Azure Kinect read failed: {type(error).__name__}: {error}")
             return None
-        self._frames += 1
-        self._rate.add(frame.t)
+        self._counts.delivered(frame.t)
         return frame
 
     def _convert(self, body_frame: Any) -> Frame:
@@ -188,15 +182,10 @@ class AzureKinectSource:
         return (usec - self._t0_usec) / 1e6
 
     def status(self) -> SourceStatus:
-        return SourceStatus(
-            name=self.name,
+        return self._counts.status(
+            self.name,
             connected=self._connected,
             running=self._running,
             finished=False,
-            frame_rate_hz=round(self._rate.rate_hz, 3),
-            frames=self._frames,
-            frames_dropped=0,
-            errors=self._errors,
-            last_error=self._last_error,
             detail={"device_index": self.device_index},
         )

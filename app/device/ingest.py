@@ -34,7 +34,7 @@ from app.device.frame_format import (
     parse_header,
 )
 from app.device.producer_clock import ProducerClocks
-from app.device.source import Clock, RateMeter, SourceStatus
+from app.device.source import Clock, SourceCounters, SourceStatus
 from app.pipeline.skeleton import Frame
 
 #: At most this many error messages are kept in an :class:`IngestReport`.
@@ -94,12 +94,8 @@ class IngestSource:
         self._stopped = False
         self._clocks = ProducerClocks(self._clock)
         self._last_submit: float | None = None
-        self._rate = RateMeter()
-        self._frames = 0
+        self._counts = SourceCounters()
         self._accepted = 0
-        self._dropped = 0
-        self._errors = 0
-        self._last_error: str | None = None
 
     # -- producer side ---------------------------------------------------------------------------
     def submit_obj(
@@ -197,7 +193,7 @@ class IngestSource:
             self._last_submit = self._clock()
             if len(self._queue) >= self.maxsize:
                 self._queue.popleft()
-                self._dropped += 1
+                self._counts.dropped += 1
             self._queue.append(frame)
             self._accepted += 1
             self._cond.notify()
@@ -210,12 +206,10 @@ class IngestSource:
 
     def _count_error(self, message: str, locked: bool = False) -> None:
         if locked:
-            self._errors += 1
-            self._last_error = message
+            self._counts.error(message)
             return
         with self._cond:
-            self._errors += 1
-            self._last_error = message
+            self._counts.error(message)
 
     # -- consumer side (the FrameSource interface) ----------------------------------------------
     def start(self) -> None:
@@ -241,8 +235,7 @@ class IngestSource:
             if not self._queue or self._stopped:
                 return None
             frame = self._queue.popleft()
-            self._frames += 1
-            self._rate.add(frame.t)
+            self._counts.delivered(frame.t)
             return frame
 
     def pending(self) -> int:
@@ -256,16 +249,11 @@ class IngestSource:
                 self._last_submit is not None
                 and self._clock() - self._last_submit <= self.idle_timeout_s
             )
-            return SourceStatus(
-                name=self.name,
+            return self._counts.status(
+                self.name,
                 connected=active,
                 running=self._running,
                 finished=False,
-                frame_rate_hz=round(self._rate.rate_hz, 3),
-                frames=self._frames,
-                frames_dropped=self._dropped,
-                errors=self._errors,
-                last_error=self._last_error,
                 detail={
                     "queued": len(self._queue),
                     "maxsize": self.maxsize,

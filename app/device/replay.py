@@ -49,7 +49,7 @@ class ReplaySource(PulledSource):
 
     def _warn(self, message: str) -> None:
         self._warnings.append(message)
-        self._last_error = message
+        self._counts.last_error = message
 
     def _next(self) -> Frame:
         assert self._frames_iter is not None

@@ -25,6 +25,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
 from pydantic import BaseModel, Field
@@ -97,6 +98,43 @@ class RateMeter:
         return (len(self._times) - 1) / span if span > 0 else 0.0
 
 
+@dataclass(slots=True)
+class SourceCounters:
+    """What every source counts for its status: frames delivered and their rate, frames
+    dropped, errors and the last one. One place, so every source reports them alike."""
+
+    frames: int = 0
+    dropped: int = 0
+    errors: int = 0
+    last_error: str | None = None
+    rate: RateMeter = field(default_factory=RateMeter)
+
+    def delivered(self, t: float) -> None:
+        """One frame (stream time ``t``) handed on."""
+        self.frames += 1
+        self.rate.add(t)
+
+    def error(self, message: str) -> None:
+        self.errors += 1
+        self.last_error = message
+
+    def status(
+        self, name: str, *, connected: bool, running: bool, finished: bool, detail: dict[str, Any]
+    ) -> SourceStatus:
+        return SourceStatus(
+            name=name,
+            connected=connected,
+            running=running,
+            finished=finished,
+            frame_rate_hz=round(self.rate.rate_hz, 3),
+            frames=self.frames,
+            frames_dropped=self.dropped,
+            errors=self.errors,
+            last_error=self.last_error,
+            detail=detail,
+        )
+
+
 class PulledSource:
     """Base of sources that generate frames on demand (synthetic, scenario, replay).
 
@@ -126,11 +164,7 @@ class PulledSource:
         self._finished = False
         self._pending: Frame | None = None
         self._anchor: tuple[float, float] | None = None  # (stream t, clock) of the first frame
-        self._rate = RateMeter()
-        self._frames = 0
-        self._dropped = 0
-        self._errors = 0
-        self._last_error: str | None = None
+        self._counts = SourceCounters()
 
     # -- subclass hooks -------------------------------------------------------------------------
     def _open(self) -> None:
@@ -190,28 +224,21 @@ class PulledSource:
             return None
         with self._lock:
             self._pending = None
-            self._frames += 1
-            self._rate.add(frame.t)
+            self._counts.delivered(frame.t)
         return frame
 
     def status(self) -> SourceStatus:
-        return SourceStatus(
-            name=self.name,
+        return self._counts.status(
+            self.name,
             connected=self._connected(),
             running=self._running,
             finished=self._finished,
-            frame_rate_hz=round(self._rate.rate_hz, 3),
-            frames=self._frames,
-            frames_dropped=self._dropped,
-            errors=self._errors,
-            last_error=self._last_error,
             detail=self._detail(),
         )
 
     # -- helpers ---------------------------------------------------------------------------------
     def _record_error(self, error: BaseException | str) -> None:
-        self._errors += 1
-        self._last_error = str(error)
+        self._counts.error(str(error))
 
     def _reanchor(self) -> None:
         """Forgets the pacing anchor, e.g. after the stream's time jumped."""

@@ -33,7 +33,7 @@ import orjson
 
 from app.config import HubConfig, PointbotConfig
 from app.device.frame_format import FrameFormatError, frame_from_obj
-from app.device.source import RateMeter, SourceStatus
+from app.device.source import SourceCounters, SourceStatus
 from app.interop import keys
 from app.interop.endpoints import SESSIONS, parse_endpoint
 from app.interop.fusion import Associator, View
@@ -85,11 +85,7 @@ class ZenohFrameSource:
         self._stopped = threading.Event()
         self._t0 = time.monotonic()
         self._last_t = -1.0
-        self._rate = RateMeter()
-        self._frames = 0
-        self._dropped = 0
-        self._errors = 0
-        self._last_error: str | None = None
+        self._counts = SourceCounters()
         self.last_origin_wall_time: float | None = None
         """Sensor wall time of the newest message in the last released frame (latency)."""
 
@@ -156,16 +152,11 @@ class ZenohFrameSource:
             }
             for feed in self._feeds.values()
         }
-        return SourceStatus(
-            name=self.name,
+        return self._counts.status(
+            self.name,
             connected=self._session is not None,
             running=self._session is not None,
             finished=False,
-            frame_rate_hz=round(self._rate.rate_hz, 3),
-            frames=self._frames,
-            frames_dropped=self._dropped,
-            errors=self._errors,
-            last_error=self._last_error,
             detail={"endpoint": self.endpoint.url(), "key": self.endpoint.key, "sensors": sensors},
         )
 
@@ -186,7 +177,7 @@ class ZenohFrameSource:
         except queue.Full:
             with contextlib.suppress(queue.Empty):
                 self._queue.get_nowait()
-            self._dropped += 1
+            self._counts.dropped += 1
             self._queue.put_nowait(item)
 
     def _ingest(self, key: str, payload: bytes, arrival: float) -> float | None:
@@ -203,8 +194,7 @@ class ZenohFrameSource:
             sensor = keys.sensor_from_block(message.get("sensor"), where)
             frame = frame_from_obj(message["frame"], f"{where}: frame")
         except (ValueError, FrameFormatError) as error:
-            self._errors += 1
-            self._last_error = str(error)[:500]
+            self._counts.error(str(error)[:500])
             return None
         wall = message.get("wall_time")
         wall = float(wall) if isinstance(wall, int | float) else time.time()
@@ -244,8 +234,7 @@ class ZenohFrameSource:
         t = max(now - self._t0, self._last_t + 1e-6)
         self._last_t = t
         bodies = self._associator.fuse(fresh, now)
-        self._frames += 1
-        self._rate.add(t)
+        self._counts.delivered(t)
         return Frame(t, bodies)
 
     def _notice(self, kind: str, feed: SensorFeed, now: float | None = None) -> None:

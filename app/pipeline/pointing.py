@@ -192,7 +192,10 @@ class PointingDetector:
                 continue
             if hold.band_since is None:
                 hold.band_since = t
-            if not self._pose_ok(reading, implausible, config):
+            # Shaped like pointing (judged in read) and the body a person (robust checks).
+            if side not in self.startable or (
+                config.body.check_plausibility and implausible is not None
+            ):
                 hold.hold_since = hold.vetoed_since = None
                 continue
             direction = reading.direction
@@ -327,14 +330,6 @@ class PointingDetector:
             gesture.emitted_heading_deg, gesture.emitted_speed = gesture.heading_deg, speed
             return Transition("updated", gesture)
         return None
-
-    def _pose_ok(
-        self, reading: ArmReading, implausible: str | None, config: PointbotConfig
-    ) -> bool:
-        """Whether the arm has a pointing shape and its body is a person (robust checks)."""
-        if not pointing_shape(reading, config.detection):
-            return False
-        return not (config.body.check_plausibility and implausible is not None)
 
     def _symmetric(self, config: PointbotConfig) -> bool:
         """Both arms stretched out at shoulder height in parallel: pushing or pulling."""

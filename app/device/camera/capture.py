@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from app.device.source import EndOfStream, RateMeter, SourceStatus
+from app.device.source import EndOfStream, SourceCounters, SourceStatus
 from app.pipeline.skeleton import Frame
 
 
@@ -99,11 +99,7 @@ class CameraSource:
         self._finished = False
         self._ended = False
         self._info: CameraInfo | None = None
-        self._rate = RateMeter()
-        self._frames = 0
-        self._dropped = 0
-        self._errors = 0
-        self._last_error: str | None = None
+        self._counts = SourceCounters()
         self._without_person = 0
         self._pending_capture: OrderedDict[float, float] = OrderedDict()
         self.capture_to_frame = LatencyMeter()
@@ -169,8 +165,7 @@ class CameraSource:
             if item is _END:
                 self._ended = True
                 raise EndOfStream(self.name)
-            self._frames += 1
-            self._rate.add(item.t)
+            self._counts.delivered(item.t)
             return item
 
     def frame_processed(self, frame: Frame | None) -> None:
@@ -192,16 +187,11 @@ class CameraSource:
             "capture_to_event_ms": self.capture_to_event.summary(),
             "frames_without_person": self._without_person,
         }
-        return SourceStatus(
-            name=self.name,
+        return self._counts.status(
+            self.name,
             connected=self._connected,
             running=self._running,
             finished=self._finished,
-            frame_rate_hz=round(self._rate.rate_hz, 3),
-            frames=self._frames,
-            frames_dropped=self._dropped,
-            errors=self._errors,
-            last_error=self._last_error,
             detail={"camera": camera, **self._detail()},
         )
 
@@ -239,7 +229,7 @@ class CameraSource:
             try:
                 self._close_device()
             except Exception as error:  # a failing driver must not fail shutdown
-                self._last_error = f"while closing: {error}"
+                self._counts.last_error = f"while closing: {error}"
 
     def _open(self) -> bool:
         try:
@@ -252,8 +242,7 @@ class CameraSource:
 
     def _fail(self, message: str) -> None:
         with self._lock:
-            self._errors += 1
-            self._last_error = message
+            self._counts.error(message)
 
     def _end(self) -> None:
         with self._ready:
@@ -269,7 +258,7 @@ class CameraSource:
             elif len(self._queue) >= self.queue_size:
                 stale = self._queue.popleft()
                 self._pending_capture.pop(stale.t, None)
-                self._dropped += 1
+                self._counts.dropped += 1
             self._pending_capture[frame.t] = captured_at
             while len(self._pending_capture) > 64:
                 self._pending_capture.popitem(last=False)
@@ -278,4 +267,4 @@ class CameraSource:
 
     def _count_dropped(self, count: int) -> None:
         with self._lock:
-            self._dropped += count
+            self._counts.dropped += count

@@ -19,14 +19,14 @@ Each cycle repeats until the action's duration is used up.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
 from app.device.synthetic.body_model import BodyShape, Placement, Side, rest_hand_offset
 
 OneArmKind = Literal["push_one_arm", "pull", "throw", "reach_take", "show"]
-ONE_ARM_KINDS: tuple[OneArmKind, ...] = ("push_one_arm", "pull", "throw", "reach_take", "show")
+ONE_ARM_KINDS: tuple[OneArmKind, ...] = get_args(OneArmKind)
 
 #: A keyframe: (seconds to get there from the previous one, hand offset or "rest").
 Key = tuple[float, tuple[float, float, float] | None]

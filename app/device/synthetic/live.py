@@ -292,7 +292,7 @@ class LiveSyntheticSource(PulledSource):
                 noisy = self._sensor.apply(frame)
                 if noisy is not None:
                     return noisy
-                self._dropped += 1
+                self._counts.dropped += 1
 
     def _action_pose(self, t: float) -> Pose | None:
         """The running everyday action's pose; when it ends the arms rest where they hang."""

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from typing import Literal, Protocol, get_args
 
 import numpy as np
 
-from app.device.synthetic.arm_actions import ONE_ARM_KINDS, cycle_s, one_arm_offset
+from app.device.synthetic.arm_actions import ONE_ARM_KINDS, OneArmKind, cycle_s, one_arm_offset
 from app.device.synthetic.body_model import (
     BodyShape,
     Placement,
@@ -184,22 +184,9 @@ ActionKind = Literal[
     "waving",
     "boxing",
     "brushing_teeth",
-    "push_one_arm",
-    "pull",
-    "throw",
-    "reach_take",
-    "show",
+    OneArmKind,
 ]
-ACTION_KINDS: tuple[ActionKind, ...] = (
-    "clapping",
-    "reading",
-    "carrying",
-    "pushing",
-    "waving",
-    "boxing",
-    "brushing_teeth",
-    *ONE_ARM_KINDS,
-)
+ACTION_KINDS: tuple[ActionKind, ...] = get_args(ActionKind)
 
 
 @dataclass(frozen=True, slots=True)
