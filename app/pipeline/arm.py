@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from operator import itemgetter
 from typing import Any, Literal
 
 from app.config import DetectionConfig
@@ -125,18 +126,11 @@ def read_arm(
     Called for both arms of every body in every frame: it measures what every frame needs (the
     band, the rise cue's history) and leaves the directions to the reading's first use.
     """
-    shoulder_i, elbow_i, wrist_i, hand_i, start_i = _ARM_JOINTS[ray_method][side]
-    states = (
-        tracking[shoulder_i],
-        tracking[elbow_i],
-        tracking[wrist_i],
-        tracking[hand_i],
-        tracking[start_i],
-    )
+    pick = _PICK[ray_method][side]
+    states = pick(tracking)
     if NOT_TRACKED in states:
         return ArmReading(side, present=False, tracked=False)
-    shoulder, elbow, wrist, hand = rows[shoulder_i], rows[elbow_i], rows[wrist_i], rows[hand_i]
-    start = rows[start_i]
+    shoulder, elbow, wrist, hand, start = pick(rows)
     if math.isnan(shoulder[0] + elbow[0] + wrist[0] + hand[0] + start[0]):
         return ArmReading(side, present=False, tracked=False)
     bone_length = math.dist(shoulder, elbow) + math.dist(elbow, wrist) + math.dist(wrist, hand)
@@ -159,6 +153,12 @@ def read_arm(
     )
 
 
+#: Per ray method and arm: picks (shoulder, elbow, wrist, hand, ray start) out of a body's
+#: joints or tracking states in one call.
+_PICK: dict[str, dict[Side, itemgetter[tuple[Any, ...]]]] = {
+    method: {side: itemgetter(*joints) for side, joints in arms.items()}
+    for method, arms in _ARM_JOINTS.items()
+}
 _ALL_TRACKED = (TRACKED,) * 5
 
 
@@ -172,20 +172,28 @@ def pointing_shape(reading: ArmReading, det: DetectionConfig) -> bool:
     )
 
 
-def in_band(reading: ArmReading, det: DetectionConfig, margin: float = 0.0) -> bool:
-    """Whether the arm is raised to point: the paper's height band or the elevation band.
+#: ``(by_height, low, high)``, see :func:`band`.
+Band = tuple[bool, float, float]
 
-    ``margin`` widens the band (in metres or degrees, per the criterion) by that share of the
-    release hysteresis: 0 to start a gesture, 1 to keep one going.
+
+def band(det: DetectionConfig, margin: float = 0.0) -> Band:
+    """``(by_height, low, high)``: the band an arm is raised into to point.
+
+    By height (the paper's criterion) the band bounds ``abs(dy)`` in metres, else it bounds
+    the elevation in degrees. ``margin`` widens it by that share of the release hysteresis: 0 to
+    start a gesture, 1 to keep one going.
     """
-    if not reading.present:
-        return False
     if det.criterion == "height":
-        return abs(reading.dy) <= det.tolerance_m + margin * det.release_hysteresis_m
+        return True, -math.inf, det.tolerance_m + margin * det.release_hysteresis_m
     widen = margin * det.release_hysteresis_deg
-    return (
-        det.lowest_elevation_deg - widen <= reading.elevation_deg <= det.max_elevation_deg + widen
-    )
+    return False, det.lowest_elevation_deg - widen, det.max_elevation_deg + widen
+
+
+def in_band(reading: ArmReading, det: DetectionConfig, margin: float = 0.0) -> bool:
+    """Whether the arm is raised to point (see :func:`band`); an arm not seen never is: its
+    height and elevation are NaN, which lies in no band."""
+    by_height, low, high = band(det, margin)
+    return low <= (abs(reading.dy) if by_height else reading.elevation_deg) <= high
 
 
 def rotate(rotation: Rotation, v: tuple[float, float, float]) -> tuple[float, float, float]:

@@ -23,17 +23,18 @@ def hands_touching(
     """For each candidate hand (body ``owners[k]``, joint ``hands[k]``): is it within
     ``distance_m`` of any joint of any *other* body in ``joints`` (``(25, 3)`` arrays, or all
     of them as one ``(N, 25, 3)`` array)? Absent (NaN) joints touch nothing."""
-    stacked = np.asarray(joints)  # (N, 25, 3)
-    points = stacked[owners, hands]  # (M, 3)
-    offsets = stacked[None] - points[:, None, None]  # (M, N, 25, 3)
+    stacked = np.asarray(joints)  # (N, J, 3)
+    bodies, per_body = stacked.shape[0], stacked.shape[1]
+    # Coordinate-major, so that every step below runs along rows of all N*J joints: numpy is
+    # several times slower broadcasting over a trailing axis of three.
+    coords = stacked.reshape(-1, 3).T.copy()  # (3, N*J)
+    points = coords.take([o * per_body + h for o, h in zip(owners, hands, strict=True)], axis=1)
+    offsets = coords[:, None, :] - points[:, :, None]  # (3, M, N*J)
     squares = offsets * offsets
-    # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up;
-    # a NaN distance compares False, so a missing joint is never within reach.
-    near = ((squares[..., 0] + squares[..., 1] + squares[..., 2]) < distance_m * distance_m).any(
-        axis=-1
-    )  # (M, N)
-    # A hand always touches its own body: only the other bodies count.
-    rows = cast(list[list[bool]], near.tolist())
-    return [
-        any(row[:owner]) or any(row[owner + 1 :]) for row, owner in zip(rows, owners, strict=True)
-    ]
+    # x² + y² + z², added in this order; a NaN distance compares False, so a missing joint is
+    # never within reach.
+    near = (squares[0] + squares[1] + squares[2]) < distance_m * distance_m  # (M, N*J)
+    per_body_near = np.logical_or.reduce(near.reshape(len(owners), bodies, per_body), axis=2)
+    rows = cast(list[list[bool]], per_body_near.tolist())  # (M, N)
+    # Only the other bodies count: the near bodies less the hand's own (True counts as 1).
+    return [row.count(True) > row[owner] for row, owner in zip(rows, owners, strict=True)]

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from app.pipeline.arm import Side
+from app.pipeline.arm import ArmReading, Rotation, Side, rotate
 from app.pipeline.geometry import compass_label
 
 
@@ -26,16 +26,36 @@ class Gesture:
     speed: float
     elevation_deg: float = 0.0
     """The arm's angle above the horizontal (levelled), degrees."""
-    ray_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    """Where the pointing ray starts, in sensor (camera) space."""
-    ray_direction: tuple[float, float, float] = (0.0, 0.0, 1.0)
-    """The pointing ray's unit vector, in sensor (camera) space."""
     emitted_heading_deg: float = 0.0
     emitted_speed: float = 0.0
+    aimed: ArmReading | None = None
+    """The arm reading the gesture last took its aim from. Every body's live gesture follows
+    its arm in every frame, but only the operator's becomes an event: the 3D ray is worked out
+    from this reading when someone asks for it."""
+    to_sensor: Rotation = None
+    """Turns ``aimed``'s levelled vectors back into sensor space (``None``: they are in it)."""
 
     @property
     def compass(self) -> str:
         return compass_label(self.heading_deg)
+
+    def aim(self, reading: ArmReading, to_sensor: Rotation) -> None:
+        """Follows the arm: its elevation now, its ray on demand. ``reading`` has a floor
+        direction, so its ray (the same start → hand line) has a length."""
+        self.elevation_deg = reading.elevation_deg
+        self.aimed, self.to_sensor = reading, to_sensor
+
+    @property
+    def ray_origin(self) -> tuple[float, float, float]:
+        """Where the pointing ray starts, in sensor (camera) space."""
+        origin = self.aimed.ray_origin if self.aimed is not None else None
+        return (0.0, 0.0, 0.0) if origin is None else rotate(self.to_sensor, origin)
+
+    @property
+    def ray_direction(self) -> tuple[float, float, float]:
+        """The pointing ray's unit vector, in sensor (camera) space."""
+        direction = self.aimed.ray_direction if self.aimed is not None else None
+        return (0.0, 0.0, 1.0) if direction is None else rotate(self.to_sensor, direction)
 
 
 @dataclass(slots=True)

@@ -126,27 +126,24 @@ class TiltEstimator:
         """Adds one frame's spines: ``(SpineBase, SpineShoulder)`` positions of plausible bodies."""
         dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
         self._last_t = t
-        established = self._up is not None and self._evidence_s >= MIN_EVIDENCE_S
+        up = self._up if self._evidence_s >= MIN_EVIDENCE_S else None
+        ex, ey, ez = up if up is not None else (0.0, 0.0, 0.0)
+        shortest, longest = SPINE_LENGTH_M
         fx = fy = fz = 0.0
         accepted = 0
-        for base, top in spines:
+        for base, top in spines:  # every plausible body, every frame: locals only
             dx, dy, dz = top[0] - base[0], top[1] - base[1], top[2] - base[2]
             length = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if not SPINE_LENGTH_M[0] <= length <= SPINE_LENGTH_M[1]:
-                self.rejected += 1
+            if not shortest <= length <= longest:
                 continue
             ux, uy, uz = dx / length, dy / length, dz / length
             if uy < _MIN_COS_TILT:
-                self.rejected += 1
                 continue
-            if established:
-                assert self._up is not None
-                ex, ey, ez = self._up
-                if ux * ex + uy * ey + uz * ez < _MIN_COS_OUTLIER:
-                    self.rejected += 1
-                    continue
+            if up is not None and ux * ex + uy * ey + uz * ez < _MIN_COS_OUTLIER:
+                continue
             fx, fy, fz = fx + ux, fy + uy, fz + uz
             accepted += 1
+        self.rejected += len(spines) - accepted
         if not accepted:
             return
         decay = math.exp(-dt / self.time_constant_s) if dt > 0.0 else 1.0
@@ -163,15 +160,16 @@ class TiltEstimator:
 
 
 def spines_of(
-    joints: np.ndarray, states: list[list[int]], keep: list[bool]
+    joints: np.ndarray, states: list[list[int]], rejected: list[str | None]
 ) -> list[tuple[list[float], list[float]]]:
-    """The camera-space (SpineBase, SpineShoulder) of every kept body whose two spine joints
-    are really tracked; ``joints`` is ``(B, 25, 3)``, ``states`` and ``keep`` one per body."""
+    """The camera-space (SpineBase, SpineShoulder) of every plausible body (``rejected`` is
+    ``None``) whose two spine joints are really tracked; ``joints`` is ``(B, 25, 3)``,
+    ``states`` and ``rejected`` one per body."""
     bases, tops = joints[:, _SPINE_BASE].tolist(), joints[:, _SPINE_SHOULDER].tolist()
     return [
         (base, top)
-        for base, top, body_states, kept in zip(bases, tops, states, keep, strict=True)
-        if kept
+        for base, top, body_states, reason in zip(bases, tops, states, rejected, strict=True)
+        if reason is None
         and body_states[_SPINE_BASE] == TRACKED
         and body_states[_SPINE_SHOULDER] == TRACKED
         and not math.isnan(base[0] + top[0])

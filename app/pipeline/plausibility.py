@@ -94,7 +94,7 @@ def implausibilities(
     lies clearly inside its limits (or is missing) and that has enough tracked joints is
     plausible. Any other body is judged by :func:`implausibility`, which words the reason.
     """
-    ends = joints[:, _BONE_ENDS]
+    ends = joints.take(_BONE_ENDS, axis=1)  # a fancy index, a third of the cost
     offsets = ends[:, :_BONES] - ends[:, _BONES:]  # (B, 5, 3)
     squares = offsets * offsets
     # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up.

@@ -23,12 +23,13 @@ from app.pipeline.arm import ARM as _ARM
 from app.pipeline.arm import HEAD as _HEAD
 from app.pipeline.arm import (
     ArmReading,
+    Band,
     Rotation,
     Side,
+    band,
     in_band,
     pointing_shape,
     read_arm,
-    rotate,
 )
 from app.pipeline.arrival import ArmHistory, rise_extension
 from app.pipeline.geometry import (
@@ -76,6 +77,8 @@ class PointingDetector:
     """Whether :meth:`read` measured the arms of the frame :meth:`update` is about to take."""
     _in_band: dict[Side, bool] = field(default_factory=dict)
     """Per arm, whether this frame's reading is in the band that starts a gesture."""
+    _holds_clear: bool = True
+    """Whether both holds were cleared and nothing was held since (idle bodies skip it)."""
     startable: tuple[Side, ...] = ()
     """The arms that could start a gesture in the frame just read (in the band, shaped like
     pointing, no gesture live): the hands whose contact with another body matters."""
@@ -90,18 +93,31 @@ class PointingDetector:
         return min(1.0, (t - min(started)) / hold_s)
 
     def read(
-        self, t: float, rows: list[list[float]], tracking: list[int], det: DetectionConfig
+        self,
+        t: float,
+        rows: list[list[float]],
+        tracking: list[int],
+        det: DetectionConfig,
+        start_band: Band | None = None,
     ) -> None:
         """Measures both arms for this frame (and keeps their history for the rise cue).
 
         The recognizer reads every body first, so that its cross-body checks (contacts) can
         look at the readings before :meth:`update` advances the state machine. Whether each
-        arm is in the band is judged here once, for both.
+        arm is in the band is judged here once, for both; ``start_band`` is ``band(det)``, from
+        a caller that reads every body of a frame with the same config.
         """
-        left = read_arm(rows, tracking, "left", det.ray_method)
-        right = read_arm(rows, tracking, "right", det.ray_method)
+        method = det.ray_method
+        left = read_arm(rows, tracking, "left", method)
+        right = read_arm(rows, tracking, "right", method)
         self.readings = {"left": left, "right": right}
-        left_in, right_in = in_band(left, det), in_band(right, det)
+        # in_band for both arms (NaN, an arm not seen, lies in no band).
+        by_height, low, high = start_band or band(det)
+        if by_height:
+            left_in, right_in = low <= abs(left.dy) <= high, low <= abs(right.dy) <= high
+        else:
+            left_in = low <= left.elevation_deg <= high
+            right_in = low <= right.elevation_deg <= high
         self._in_band = {"left": left_in, "right": right_in}
         startable: tuple[Side, ...] = ()
         if self.gesture is None:
@@ -151,6 +167,7 @@ class PointingDetector:
         gesture, self.gesture, self.phase = self.gesture, None, "idle"
         for hold in self.holds.values():
             hold.clear()
+        self._holds_clear = True
         self._ended_t = self._last_t
         return Transition("ended", gesture, reason)
 
@@ -178,10 +195,13 @@ class PointingDetector:
     ) -> ArmReading | None:
         """Advances both arms' holds; returns the arm that completed (further-reaching if both)."""
         if not (self._in_band["left"] or self._in_band["right"]):  # arms down: nothing held
-            self.holds["left"].clear()
-            self.holds["right"].clear()
+            if not self._holds_clear:
+                self.holds["left"].clear()
+                self.holds["right"].clear()
+                self._holds_clear = True
             self.phase = "idle"
             return None
+        self._holds_clear = False
         det = config.detection
         symmetric: bool | None = None  # judged once, when an arm in the band first asks
         completed: list[ArmReading] = []
@@ -273,7 +293,7 @@ class PointingDetector:
             emitted_heading_deg=heading,
             emitted_speed=speed,
         )
-        self._aim(gesture, reading)
+        gesture.aim(reading, self._to_sensor)
         self.gesture, self.phase = gesture, "pointing"
         self._missing_since = self._implausible_since = None
         self._last_dy, self._last_t = reading.dy, t
@@ -306,7 +326,7 @@ class PointingDetector:
             return self.end("arm_bent")
         previous_dy, previous_t = self._last_dy, self._last_t
         self._last_dy, self._last_t = reading.dy, t
-        if not in_band(reading, det):
+        if not self._in_band[gesture.arm]:  # judged by read, in the band that starts gestures
             # Inside the hysteresis margin the hand is on its way out: hold the last values.
             return None
         moving = (
@@ -321,7 +341,7 @@ class PointingDetector:
         gesture.direction = reading.direction
         gesture.heading_deg = heading_deg(reading.direction, config.sensor.yaw_deg)
         gesture.speed = speed
-        self._aim(gesture, reading)
+        gesture.aim(reading, self._to_sensor)
         moved = heading_difference_deg(gesture.heading_deg, gesture.emitted_heading_deg)
         if (
             moved >= det.update_heading_deg
@@ -348,13 +368,6 @@ class PointingDetector:
                 return False
         assert left.arm_direction is not None and right.arm_direction is not None
         return angle_between_deg(left.arm_direction, right.arm_direction) < det.symmetric_angle_deg
-
-    def _aim(self, gesture: Gesture, reading: ArmReading) -> None:
-        """The gesture's elevation and its 3D ray, turned back into sensor space."""
-        gesture.elevation_deg = reading.elevation_deg
-        if reading.ray_origin is not None and reading.ray_direction is not None:
-            gesture.ray_origin = rotate(self._to_sensor, reading.ray_origin)
-            gesture.ray_direction = rotate(self._to_sensor, reading.ray_direction)
 
     def _rose(self, side: Side, hold: ArmHold, reading: ArmReading, det: DetectionConfig) -> bool:
         """Judged once per hold: did the arm swing up straight into its pose?"""

@@ -31,7 +31,7 @@ import dataclasses
 import numpy as np
 
 from app.config import PointbotConfig
-from app.pipeline.arm import ROW_JOINTS
+from app.pipeline.arm import ROW_JOINTS, band
 from app.pipeline.events import (
     OperatorChanged,
     RecognizerEvent,
@@ -135,11 +135,12 @@ class Recognizer:
                 track.filter = OneEuroFilter()
                 self._tune(track.filter)
             tracks.append(track)
-        self._observe(tracks, frame.bodies, t)
-        self._level_tracks(t, tracks)
+        states, rejected = self._observe(tracks, frame.bodies, t)
+        self._level_tracks(t, tracks, states, rejected)
         det = self._config.detection
+        start_band = band(det)
         for track in tracks:
-            track.detector.read(t, track.rows, track.states, det)
+            track.detector.read(t, track.rows, track.states, det, start_band)
         contacts = self._contacts(tracks)
         config, to_sensor = self._config, self._leveler.to_sensor
         for track in tracks:
@@ -149,7 +150,7 @@ class Recognizer:
                 track.states,
                 track.rejected,
                 config,
-                contacts.get(track.id, _NO_CONTACT),
+                contacts.get(track.id, _NO_CONTACT) if contacts else _NO_CONTACT,
                 to_sensor,
             )
             if transition is not None:
@@ -209,12 +210,18 @@ class Recognizer:
             gesture=(gesture_view(gesture, self._operator) if gesture is not None else None),
         )
 
-    def _observe(self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float) -> None:
-        """Filters the bodies' joints (all together) and judges whether each is a person."""
+    def _observe(
+        self, tracks: list[BodyTrack], bodies: tuple[Body, ...], t: float
+    ) -> tuple[list[list[int]], list[str | None]]:
+        """Filters the bodies' joints (all together) and judges whether each is a person.
+
+        Returns each body's tracking states and why it is not a plausible person (``None``: it
+        is), in frame order, for the leveling that follows.
+        """
         config = self._config
         if not bodies:
             self._joints = np.empty((0, 25, 3))
-            return
+            return [], []
         if config.filter.enabled:  # process gave every track its filter
             filters = [track.filter for track in tracks if track.filter is not None]
             filtered = filter_together(filters, t, [body.joints for body in bodies])
@@ -247,17 +254,20 @@ class Recognizer:
             track.joints, track.tracking = joints, body.tracking
             track.rows, track.states = rows, states
             track.rejected = verdict
+        return states_rows, verdicts
 
-    def _level_tracks(self, t: float, tracks: list[BodyTrack]) -> None:
+    def _level_tracks(
+        self,
+        t: float,
+        tracks: list[BodyTrack],
+        states: list[list[int]],
+        rejected: list[str | None],
+    ) -> None:
         """Turns this frame's joints into the world's vertical frame (``sensor.level``)."""
         leveler = self._leveler
         spines = []
         if self._config.sensor.level == "auto" and tracks:
-            spines = spines_of(
-                self._joints,
-                [tr.states for tr in tracks],
-                [tr.rejected is None for tr in tracks],
-            )
+            spines = spines_of(self._joints, states, rejected)
         used = leveler.rotation
         level = leveler.update(t, self._config.sensor, spines)
         if level is used:
