@@ -54,14 +54,9 @@ def _distance(a: list[float], b: list[float]) -> float | None:
 
 
 _TORSO = (int(Joint.Head), int(Joint.SpineBase))
-#: The torso's and arm bones' first joints, then their second joints (one fancy index).
-_BONE_ENDS = np.array(
-    [_TORSO[0]]
-    + [int(a) for _, a, _ in _ARM_BONES]
-    + [_TORSO[1]]
-    + [int(b) for _, _, b in _ARM_BONES]
-)
-_BONES = 1 + len(_ARM_BONES)
+#: The torso's and the arm bones' first joints, and their second joints.
+_BONE_FROM = np.array([_TORSO[0]] + [int(a) for _, a, _ in _ARM_BONES])
+_BONE_TO = np.array([_TORSO[1]] + [int(b) for _, _, b in _ARM_BONES])
 #: Lengths this close to a limit are judged by :func:`implausibility` itself: numpy's and
 #: ``math.dist``'s last bits may differ, and a verdict must not depend on which computed it.
 _MARGIN_M = 1e-9
@@ -94,11 +89,13 @@ def implausibilities(
     lies clearly inside its limits (or is missing) and that has enough tracked joints is
     plausible. Any other body is judged by :func:`implausibility`, which words the reason.
     """
-    ends = joints.take(_BONE_ENDS, axis=1)  # a fancy index, a third of the cost
-    offsets = ends[:, :_BONES] - ends[:, _BONES:]  # (B, 5, 3)
-    squares = offsets * offsets
+    # Coordinate-major (3, B, J), so that the sums below add whole planes; take() costs a
+    # third of a fancy index.
+    by_coordinate = joints.transpose(2, 0, 1)
+    offsets = by_coordinate.take(_BONE_FROM, axis=2) - by_coordinate.take(_BONE_TO, axis=2)
+    squares = offsets * offsets  # (3, B, 5)
     # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up.
-    squared = (squares[..., 0] + squares[..., 1] + squares[..., 2]).tolist()  # NaN: absent
+    squared = (squares[0] + squares[1] + squares[2]).tolist()  # NaN: absent
     counts = [body_states.count(TRACKED) for body_states in states]
     t_low, t_high, b_low, b_high = _clear_bands(
         config.min_torso_m, config.max_torso_m, config.min_arm_bone_m, config.max_arm_bone_m

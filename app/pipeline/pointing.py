@@ -99,13 +99,17 @@ class PointingDetector:
         tracking: list[int],
         det: DetectionConfig,
         start_band: Band | None = None,
-    ) -> None:
+    ) -> bool:
         """Measures both arms for this frame (and keeps their history for the rise cue).
 
         The recognizer reads every body first, so that its cross-body checks (contacts) can
         look at the readings before :meth:`update` advances the state machine. Whether each
         arm is in the band is judged here once, for both; ``start_band`` is ``band(det)``, from
         a caller that reads every body of a frame with the same config.
+
+        Returns whether :meth:`update` has anything left to do in this frame. A body with no
+        live gesture and both arms out of the band (most bodies, most of the time) is settled
+        here: nothing is held, it is idle, and its update may be skipped.
         """
         method = det.ray_method
         left = read_arm(rows, tracking, "left", method)
@@ -130,7 +134,16 @@ class PointingDetector:
             self.histories["left"].add(t, left.elevation_deg, left.extension)
         if right.present:
             self.histories["right"].add(t, right.elevation_deg, right.extension)
+        if self.gesture is None and not (left_in or right_in):  # arms down: nothing held
+            if not self._holds_clear:
+                self.holds["left"].clear()
+                self.holds["right"].clear()
+                self._holds_clear = True
+            self.phase = "idle"
+            self._read = False
+            return False
         self._read = True
+        return True
 
     def update(
         self,
@@ -148,8 +161,8 @@ class PointingDetector:
         vectors back into sensor space (for the events' 3D ray). The arms are read here unless
         :meth:`read` already read this frame.
         """
-        if not self._read:
-            self.read(t, rows, tracking, config.detection)
+        if not self._read and not self.read(t, rows, tracking, config.detection):
+            return None  # settled by read
         self._read = False
         self._to_sensor = to_sensor
         if self.gesture is not None:
@@ -193,14 +206,9 @@ class PointingDetector:
     def _hold(
         self, t: float, implausible: str | None, touching: frozenset[Side], config: PointbotConfig
     ) -> ArmReading | None:
-        """Advances both arms' holds; returns the arm that completed (further-reaching if both)."""
-        if not (self._in_band["left"] or self._in_band["right"]):  # arms down: nothing held
-            if not self._holds_clear:
-                self.holds["left"].clear()
-                self.holds["right"].clear()
-                self._holds_clear = True
-            self.phase = "idle"
-            return None
+        """Advances both arms' holds; returns the arm that completed (further-reaching if both).
+
+        An arm is in the band (:meth:`read` settles the frames where none is)."""
         self._holds_clear = False
         det = config.detection
         symmetric: bool | None = None  # judged once, when an arm in the band first asks

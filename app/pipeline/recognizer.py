@@ -139,11 +139,15 @@ class Recognizer:
         self._level_tracks(t, tracks, states, rejected)
         det = self._config.detection
         start_band = band(det)
-        for track in tracks:
-            track.detector.read(t, track.rows, track.states, det, start_band)
+        # Bodies with their arms down and no gesture are settled by the reading itself.
+        active = [
+            track
+            for track in tracks
+            if track.detector.read(t, track.rows, track.states, det, start_band)
+        ]
         contacts = self._contacts(tracks)
         config, to_sensor = self._config, self._leveler.to_sensor
-        for track in tracks:
+        for track in active:
             transition = track.detector.update(
                 t,
                 track.rows,
@@ -239,7 +243,7 @@ class Recognizer:
         states_rows: list[list[int]] = [body.tracking.tolist() for body in bodies]
         if not config.body.check_plausibility:
             verdicts: list[str | None] = [None] * len(tracks)
-        elif len(tracks) > 1:  # one array pass for the crowd
+        elif len(tracks) > 3:  # one array pass for a crowd (its set-up costs three bodies)
             verdicts = implausibilities(levelled, states_rows, joints_rows, config.body)
         else:
             verdicts = [

@@ -69,11 +69,13 @@ def touching_hands(
     ``stacked`` is the frame's joints of every track, in order (used as is when every track is a
     plausible person, the usual case).
     """
+    # A contact only matters to a hand that could start a gesture now (in the band, shaped
+    # like pointing, its body not pointing already); most frames have none.
+    if not any(tr.detector.startable for tr in tracks):
+        return {}
     people = [tr for tr in tracks if tr.rejected is None and tr.joints is not None]
     if len(people) < 2:
         return {}
-    # A contact only matters to a hand that could start a gesture now (in the band, shaped
-    # like pointing, its body not pointing already); most frames have none.
     candidates: list[tuple[int, Side, int]] = [
         (i, side, _HAND[side]) for i, tr in enumerate(people) for side in tr.detector.startable
     ]

@@ -456,20 +456,38 @@ def test_switching_arms_right_after_a_gesture_needs_no_fresh_rise() -> None:
 
 
 def test_a_detector_updated_without_a_separate_read_reads_its_arms_itself() -> None:
-    """The recognizer reads every body before its contact check; a detector driven on its own
-    (update alone) must come to the same gesture at the same frame."""
+    """The recognizer reads every body before its contact check and updates only the bodies
+    whose reading left something to do; a detector driven on its own (update alone) must come
+    to the same gesture at the same frame, in the same phase every frame."""
     config = preset_config("robust")
-    frames = hold_sequence(pointing_from(0.5, heading=45.0), 2.5)
-    alone, read_first = PointingDetector(), PointingDetector()
-    kinds_alone, kinds_read = [], []
+    # Arms down, then pointing (the other hand raised for speed), both hands down, a hold
+    # given up halfway, and down again.
+    frames = [Frame(-0.5 + k / RATE, (skeleton(),)) for k in range(10)]
+    frames += hold_sequence(pointing_from(0.5, heading=45.0), 2.5)
+    frames += [Frame(3.0 + k / RATE, (skeleton(),)) for k in range(30)]
+    frames += [Frame(4.0 + k / RATE, (skeleton(right=(90.0, 90.0)),)) for k in range(15)]
+    frames += [Frame(4.5 + k / RATE, (skeleton(),)) for k in range(10)]
+    alone, read_first, settled_skipped = PointingDetector(), PointingDetector(), PointingDetector()
+    kinds_alone, kinds_read, kinds_skipped, pending, phases = [], [], [], [], []
     for frame in frames:
         body = frame.bodies[0]
         rows, states = body.joints.tolist(), body.tracking.tolist()
         a = alone.update(frame.t, rows, states, None, config)
         read_first.read(frame.t, rows, states, config.detection)
         b = read_first.update(frame.t, rows, states, None, config)
-        kinds_alone.append(None if a is None else (a.kind, a.gesture.heading_deg))
-        kinds_read.append(None if b is None else (b.kind, b.gesture.heading_deg))
-    assert kinds_alone == kinds_read
+        pending.append(settled_skipped.read(frame.t, rows, states, config.detection))
+        c = settled_skipped.update(frame.t, rows, states, None, config) if pending[-1] else None
+        kinds_alone.append(None if a is None else (a.kind, a.gesture.heading_deg, alone.phase))
+        kinds_read.append(None if b is None else (b.kind, b.gesture.heading_deg, read_first.phase))
+        kinds_skipped.append(
+            None if c is None else (c.kind, c.gesture.heading_deg, settled_skipped.phase)
+        )
+        assert alone.phase == read_first.phase == settled_skipped.phase
+        phases.append(alone.phase)
+    assert kinds_alone == kinds_read == kinds_skipped
     started = [k for k in kinds_alone if k is not None and k[0] == "started"]
     assert len(started) == 1 and started[0][1] == pytest.approx(45.0, abs=1.0)
+    ended = [k for k in kinds_alone if k is not None and k[0] == "ended"]
+    assert len(ended) == 1 and phases[-26:-11].count("holding") > 5 and phases[-1] == "idle"
+    # Arms down at the start and the end: those frames were settled by the reading alone.
+    assert pending[:10] == [False] * 10 and pending[-5:] == [False] * 5 and any(pending)
