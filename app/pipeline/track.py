@@ -70,26 +70,34 @@ def touching_hands(
     plausible person, the usual case).
     """
     # A contact only matters to a hand that could start a gesture now (in the band, shaped
-    # like pointing, its body not pointing already); most frames have none.
-    if not any(tr.detector.startable for tr in tracks):
+    # like pointing, its body not pointing already); most frames have none. One pass finds the
+    # candidate hands and whether every track is a plausible person (the usual case).
+    owners: list[int] = []
+    sides: list[Side] = []
+    everyone = True
+    for i, tr in enumerate(tracks):
+        if tr.rejected is not None or tr.joints is None:
+            everyone = False
+        elif tr.detector.startable:
+            for side in tr.detector.startable:
+                owners.append(i)
+                sides.append(side)
+    if not owners:
         return {}
-    people = [tr for tr in tracks if tr.rejected is None and tr.joints is not None]
+    people: Sequence[BodyTrack] = tracks
+    joints: Sequence[np.ndarray] | np.ndarray = stacked
+    if not everyone:
+        kept = [i for i, tr in enumerate(tracks) if tr.rejected is None and tr.joints is not None]
+        position = {track: k for k, track in enumerate(kept)}
+        owners = [position[i] for i in owners]
+        people = [tracks[i] for i in kept]
+        joints = [tr.joints for tr in people if tr.joints is not None]
     if len(people) < 2:
         return {}
-    candidates: list[tuple[int, Side, int]] = [
-        (i, side, _HAND[side]) for i, tr in enumerate(people) for side in tr.detector.startable
-    ]
-    if not candidates:
-        return {}
-    everyone = len(people) == len(tracks)
-    hits = hands_touching(
-        stacked if everyone else [tr.joints for tr in people if tr.joints is not None],
-        [i for i, _, _ in candidates],
-        [hand for _, _, hand in candidates],
-        det.contact_distance_m,
-    )
-    contacts: dict[str, set[Side]] = {}
-    for (i, side, _), hit in zip(candidates, hits, strict=True):
+    hits = hands_touching(joints, owners, [_HAND[side] for side in sides], det.contact_distance_m)
+    contacts: dict[str, frozenset[Side]] = {}
+    for owner, side, hit in zip(owners, sides, hits, strict=True):
         if hit:
-            contacts.setdefault(people[i].id, set()).add(side)
-    return {body_id: frozenset(sides) for body_id, sides in contacts.items()}
+            body_id = people[owner].id
+            contacts[body_id] = contacts.get(body_id, frozenset()) | {side}
+    return contacts

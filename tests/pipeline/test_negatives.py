@@ -167,3 +167,36 @@ def test_handshake_is_not_pointing() -> None:
     # The same reach with nobody there is a pointing gesture.
     alone = [Frame(f.t, f.bodies[:1]) for f in frames]
     assert pointing_starts(alone, "robust") == 1
+
+
+def test_only_people_count_for_contact() -> None:
+    """A noise skeleton in view changes nothing: the handshake is still vetoed, and a hand
+    reaching into the noise skeleton (which is not a person) is not a contact."""
+
+    def ghost(x: float, **pose) -> Body:
+        body = skeleton("ghost", x=x, **pose)
+        joints = body.joints.copy()
+        joints[3, 1] += 1.0  # the head 1 m too high: a 1.7 m torso, not a person
+        return Body("ghost", joints, body.tracking)
+
+    def handshake(t: float) -> tuple[Body, ...]:
+        return (
+            ghost(-2.5),
+            skeleton("a", x=-0.5, right=(90.0, 90.0), left_hand_y=HEAD_Y - 0.6),
+            skeleton("b", x=1.12, left=(270.0, 90.0), right_hand_y=HEAD_Y - 0.6),
+        )
+
+    frames = noisy([Frame(k / RATE, handshake(k / RATE)) for k in range(90)], seed=3)
+    assert pointing_starts(frames, "robust") == 0
+
+    def reach_into_ghost(t: float) -> tuple[Body, ...]:
+        return (
+            skeleton("a", x=-0.5, right=(90.0, 90.0), left_hand_y=HEAD_Y - 0.6),
+            ghost(1.12, left=(270.0, 90.0), right_hand_y=HEAD_Y - 0.6),  # b's pose
+        )
+
+    frames = noisy([Frame(k / RATE, reach_into_ghost(k / RATE)) for k in range(90)], seed=3)
+    hand = frames[0].bodies[0].joint("HandRight")
+    nearest = min(float(np.linalg.norm(hand - joint)) for joint in frames[0].bodies[1].joints)
+    assert nearest < 0.05  # well within the contact distance of the ghost's hand
+    assert pointing_starts(frames, "robust") == 1
