@@ -7,7 +7,7 @@ because per-joint arithmetic on 3-vectors is several times faster in plain float
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from operator import itemgetter
 from typing import Any, Literal
@@ -121,17 +121,24 @@ _ARM_JOINTS: dict[str, dict[Side, tuple[int, int, int, int, int]]] = {
 def read_arm(
     rows: list[list[float]], tracking: list[int], side: Side, ray_method: str
 ) -> ArmReading:
-    """Measures one arm; a joint in state NOT_TRACKED counts as missing.
+    """Measures one arm; a joint in state NOT_TRACKED counts as missing."""
+    return read_arm_with(rows, tracking, side, _PICK[ray_method][side])
+
+
+def read_arm_with(
+    rows: list[list[float]], tracking: list[int], side: Side, pick: Picker
+) -> ArmReading:
+    """:func:`read_arm` with the arm's picker (see :data:`ARM_PICKERS`) looked up by the caller.
 
     Called for both arms of every body in every frame: it measures what every frame needs (the
     band, the rise cue's history) and leaves the directions to the reading's first use.
     """
-    pick = _PICK[ray_method][side]
     states = pick(tracking)
     if NOT_TRACKED in states:
         return ArmReading(side, present=False, tracked=False)
     shoulder, elbow, wrist, hand, start = pick(rows)
-    if math.isnan(shoulder[0] + elbow[0] + wrist[0] + hand[0] + start[0]):
+    xs = shoulder[0] + elbow[0] + wrist[0] + hand[0] + start[0]
+    if xs != xs:  # NaN: a joint is missing
         return ArmReading(side, present=False, tracked=False)
     bone_length = math.dist(shoulder, elbow) + math.dist(elbow, wrist) + math.dist(wrist, hand)
     straight = math.dist(shoulder, hand)
@@ -153,11 +160,16 @@ def read_arm(
     )
 
 
-#: Per ray method and arm: picks (shoulder, elbow, wrist, hand, ray start) out of a body's
-#: joints or tracking states in one call.
-_PICK: dict[str, dict[Side, itemgetter[tuple[Any, ...]]]] = {
+#: Picks (shoulder, elbow, wrist, hand, ray start) of one arm out of a body's joints or
+#: tracking states, in one call.
+Picker = Callable[[Sequence[Any]], tuple[Any, ...]]
+_PICK: dict[str, dict[Side, Picker]] = {
     method: {side: itemgetter(*joints) for side, joints in arms.items()}
     for method, arms in _ARM_JOINTS.items()
+}
+#: Per ray method, the (left, right) pickers, for a caller that reads both arms of every body.
+ARM_PICKERS: dict[str, tuple[Picker, Picker]] = {
+    method: (picks["left"], picks["right"]) for method, picks in _PICK.items()
 }
 _ALL_TRACKED = (TRACKED,) * 5
 
@@ -179,21 +191,15 @@ Band = tuple[bool, float, float]
 def band(det: DetectionConfig, margin: float = 0.0) -> Band:
     """``(by_height, low, high)``: the band an arm is raised into to point.
 
-    By height (the paper's criterion) the band bounds ``abs(dy)`` in metres, else it bounds
-    the elevation in degrees. ``margin`` widens it by that share of the release hysteresis: 0 to
-    start a gesture, 1 to keep one going.
+    An arm is in it when ``low <= (abs(dy) if by_height else elevation_deg) <= high``: by
+    height (the paper's criterion) in metres, else by elevation in degrees. An arm not seen is in
+    none (its height and elevation are NaN). ``margin`` widens the band by that share of the
+    release hysteresis: 0 to start a gesture, 1 to keep one going.
     """
     if det.criterion == "height":
         return True, -math.inf, det.tolerance_m + margin * det.release_hysteresis_m
     widen = margin * det.release_hysteresis_deg
     return False, det.lowest_elevation_deg - widen, det.max_elevation_deg + widen
-
-
-def in_band(reading: ArmReading, det: DetectionConfig, margin: float = 0.0) -> bool:
-    """Whether the arm is raised to point (see :func:`band`); an arm not seen never is: its
-    height and elevation are NaN, which lies in no band."""
-    by_height, low, high = band(det, margin)
-    return low <= (abs(reading.dy) if by_height else reading.elevation_deg) <= high
 
 
 def rotate(rotation: Rotation, v: tuple[float, float, float]) -> tuple[float, float, float]:

@@ -79,6 +79,6 @@ def speed_from_height(hand_minus_head_m: float, config: SpeedConfig) -> float:
     With the defaults (range −0.6..0.6 m, 1..4 px/s) this is the paper's
     ``D = (V_max − V_min) / 1.2 · (H + 0.6) + V_min``; a hand at head height gives 2.5.
     """
-    h = min(max(hand_minus_head_m, config.h_min_m), config.h_max_m)
-    span = config.h_max_m - config.h_min_m
-    return (config.v_max - config.v_min) / span * (h - config.h_min_m) + config.v_min
+    h_min, h_max, v_min = config.h_min_m, config.h_max_m, config.v_min
+    h = min(max(hand_minus_head_m, h_min), h_max)
+    return (config.v_max - v_min) / (h_max - h_min) * (h - h_min) + v_min

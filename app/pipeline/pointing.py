@@ -20,17 +20,17 @@ from typing import Literal
 
 from app.config import DetectionConfig, PointbotConfig
 from app.pipeline.arm import ARM as _ARM
-from app.pipeline.arm import HEAD as _HEAD
 from app.pipeline.arm import (
+    ARM_PICKERS,
     ArmReading,
     Band,
     Rotation,
     Side,
     band,
-    in_band,
     pointing_shape,
-    read_arm,
+    read_arm_with,
 )
+from app.pipeline.arm import HEAD as _HEAD
 from app.pipeline.arrival import ArmHistory, rise_extension
 from app.pipeline.geometry import (
     angle_between_deg,
@@ -77,6 +77,8 @@ class PointingDetector:
     """Whether :meth:`read` measured the arms of the frame :meth:`update` is about to take."""
     _in_band: dict[Side, bool] = field(default_factory=dict)
     """Per arm, whether this frame's reading is in the band that starts a gesture."""
+    _in_keep_band: bool = False
+    """Whether a live gesture's arm is in the (wider) band that keeps the gesture going."""
     _holds_clear: bool = True
     """Whether both holds were cleared and nothing was held since (idle bodies skip it)."""
     startable: tuple[Side, ...] = ()
@@ -98,25 +100,27 @@ class PointingDetector:
         rows: list[list[float]],
         tracking: list[int],
         det: DetectionConfig,
-        start_band: Band | None = None,
+        bands: tuple[Band, Band] | None = None,
     ) -> bool:
         """Measures both arms for this frame (and keeps their history for the rise cue).
 
         The recognizer reads every body first, so that its cross-body checks (contacts) can
         look at the readings before :meth:`update` advances the state machine. Whether each
-        arm is in the band is judged here once, for both; ``start_band`` is ``band(det)``, from
-        a caller that reads every body of a frame with the same config.
+        arm is in the band is judged here once, for both, and whether a live gesture's arm is
+        still in the band that keeps it. ``bands`` is ``(band(det), band(det, margin=1.0))``,
+        from a caller that reads every body of a frame with the same config.
 
         Returns whether :meth:`update` has anything left to do in this frame. A body with no
         live gesture and both arms out of the band (most bodies, most of the time) is settled
         here: nothing is held, it is idle, and its update may be skipped.
         """
-        method = det.ray_method
-        left = read_arm(rows, tracking, "left", method)
-        right = read_arm(rows, tracking, "right", method)
+        pick_left, pick_right = ARM_PICKERS[det.ray_method]
+        left = read_arm_with(rows, tracking, "left", pick_left)
+        right = read_arm_with(rows, tracking, "right", pick_right)
         self.readings = {"left": left, "right": right}
-        # in_band for both arms (NaN, an arm not seen, lies in no band).
-        by_height, low, high = start_band or band(det)
+        # Both arms against the band (NaN, an arm not seen, lies in no band).
+        start_band, keep_band = bands if bands is not None else (band(det), band(det, 1.0))
+        by_height, low, high = start_band
         if by_height:
             left_in, right_in = low <= abs(left.dy) <= high, low <= abs(right.dy) <= high
         else:
@@ -124,17 +128,22 @@ class PointingDetector:
             right_in = low <= right.elevation_deg <= high
         self._in_band = {"left": left_in, "right": right_in}
         startable: tuple[Side, ...] = ()
-        if self.gesture is None:
+        gesture = self.gesture
+        if gesture is None:
             if left_in and pointing_shape(left, det):
                 startable = ("left",)
             if right_in and pointing_shape(right, det):
                 startable = ("left", "right") if startable else ("right",)
+        else:
+            arm = left if gesture.arm == "left" else right
+            by_height, low, high = keep_band
+            self._in_keep_band = low <= (abs(arm.dy) if by_height else arm.elevation_deg) <= high
         self.startable = startable
         if left.present:
             self.histories["left"].add(t, left.elevation_deg, left.extension)
         if right.present:
             self.histories["right"].add(t, right.elevation_deg, right.extension)
-        if self.gesture is None and not (left_in or right_in):  # arms down: nothing held
+        if gesture is None and not (left_in or right_in):  # arms down: nothing held
             if not self._holds_clear:
                 self.holds["left"].clear()
                 self.holds["right"].clear()
@@ -328,7 +337,7 @@ class PointingDetector:
                 return self.end("implausible_body")
         else:
             self._implausible_since = None
-        if not in_band(reading, det, margin=1.0):
+        if not self._in_keep_band:  # judged by read
             return self.end("hand_lowered")
         if det.require_extension and reading.extension < det.min_extension - _EXTENSION_HYSTERESIS:
             return self.end("arm_bent")

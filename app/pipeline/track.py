@@ -21,6 +21,7 @@ from app.pipeline.skeleton import Joint
 from app.pipeline.views import BodyView
 
 _HAND: dict[Side, int] = {"left": int(Joint.HandLeft), "right": int(Joint.HandRight)}
+_NO_SIDES: frozenset[Side] = frozenset()
 
 
 @dataclass(slots=True)
@@ -99,5 +100,5 @@ def touching_hands(
     for owner, side, hit in zip(owners, sides, hits, strict=True):
         if hit:
             body_id = people[owner].id
-            contacts[body_id] = contacts.get(body_id, frozenset()) | {side}
+            contacts[body_id] = contacts.get(body_id, _NO_SIDES).union((side,))
     return contacts
