@@ -89,7 +89,7 @@ def touching_hands(
     joints: Sequence[np.ndarray] | np.ndarray = stacked
     if not everyone:
         kept = [i for i, tr in enumerate(tracks) if tr.rejected is None and tr.joints is not None]
-        position = {track: k for k, track in enumerate(kept)}
+        position = {i: k for k, i in enumerate(kept)}  # track index -> index among people
         owners = [position[i] for i in owners]
         people = [tracks[i] for i in kept]
         joints = [tr.joints for tr in people if tr.joints is not None]
