@@ -202,6 +202,11 @@ def band(det: DetectionConfig, margin: float = 0.0) -> Band:
     return False, det.lowest_elevation_deg - widen, det.max_elevation_deg + widen
 
 
+def bands(det: DetectionConfig) -> tuple[Band, Band]:
+    """The band that starts a gesture and the wider one that keeps it going."""
+    return band(det), band(det, margin=1.0)
+
+
 def rotate(rotation: Rotation, v: tuple[float, float, float]) -> tuple[float, float, float]:
     if rotation is None:
         return v

@@ -26,7 +26,7 @@ from app.pipeline.arm import (
     Band,
     Rotation,
     Side,
-    band,
+    bands,
     pointing_shape,
     read_arm_with,
 )
@@ -100,15 +100,15 @@ class PointingDetector:
         rows: list[list[float]],
         tracking: list[int],
         det: DetectionConfig,
-        bands: tuple[Band, Band] | None = None,
+        frame_bands: tuple[Band, Band] | None = None,
     ) -> bool:
         """Measures both arms for this frame (and keeps their history for the rise cue).
 
         The recognizer reads every body first, so that its cross-body checks (contacts) can
         look at the readings before :meth:`update` advances the state machine. Whether each
         arm is in the band is judged here once, for both, and whether a live gesture's arm is
-        still in the band that keeps it. ``bands`` is ``(band(det), band(det, margin=1.0))``,
-        from a caller that reads every body of a frame with the same config.
+        still in the band that keeps it. ``frame_bands`` is ``bands(det)``, from a caller that
+        reads every body of a frame with the same config.
 
         Returns whether :meth:`update` has anything left to do in this frame. A body with no
         live gesture and both arms out of the band (most bodies, most of the time) is settled
@@ -119,13 +119,11 @@ class PointingDetector:
         right = read_arm_with(rows, tracking, "right", pick_right)
         self.readings = {"left": left, "right": right}
         # Both arms against the band (NaN, an arm not seen, lies in no band).
-        start_band, keep_band = bands if bands is not None else (band(det), band(det, 1.0))
+        start_band, keep_band = frame_bands if frame_bands is not None else bands(det)
         by_height, low, high = start_band
-        if by_height:
-            left_in, right_in = low <= abs(left.dy) <= high, low <= abs(right.dy) <= high
-        else:
-            left_in = low <= left.elevation_deg <= high
-            right_in = low <= right.elevation_deg <= high
+        left_at = abs(left.dy) if by_height else left.elevation_deg
+        right_at = abs(right.dy) if by_height else right.elevation_deg
+        left_in, right_in = low <= left_at <= high, low <= right_at <= high
         self._in_band = {"left": left_in, "right": right_in}
         startable: tuple[Side, ...] = ()
         gesture = self.gesture

@@ -31,7 +31,7 @@ import dataclasses
 import numpy as np
 
 from app.config import PointbotConfig
-from app.pipeline.arm import ROW_JOINTS, band
+from app.pipeline.arm import ROW_JOINTS, bands
 from app.pipeline.events import (
     OperatorChanged,
     RecognizerEvent,
@@ -138,12 +138,12 @@ class Recognizer:
         states, rejected = self._observe(tracks, frame.bodies, t)
         self._level_tracks(t, tracks, states, rejected)
         det = self._config.detection
-        bands = (band(det), band(det, margin=1.0))  # to start a gesture, to keep one
+        frame_bands = bands(det)  # to start a gesture, to keep one
         # Bodies with their arms down and no gesture are settled by the reading itself.
         active = [
             track
             for track in tracks
-            if track.detector.read(t, track.rows, track.states, det, bands)
+            if track.detector.read(t, track.rows, track.states, det, frame_bands)
         ]
         contacts = self._contacts(tracks)
         config, to_sensor = self._config, self._leveler.to_sensor
