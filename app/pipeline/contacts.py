@@ -9,7 +9,6 @@ every joint of every other body.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import cast
 
 import numpy as np
 
@@ -34,7 +33,12 @@ def hands_touching(
     # x² + y² + z², added in this order; a NaN distance compares False, so a missing joint is
     # never within reach.
     near = (squares[0] + squares[1] + squares[2]) < distance_m * distance_m  # (M, N*J)
-    per_body_near = np.logical_or.reduce(near.reshape(len(owners), bodies, per_body), axis=2)
-    rows = cast(list[list[bool]], per_body_near.tolist())  # (M, N)
-    # Only the other bodies count: the near bodies less the hand's own (True counts as 1).
-    return [row.count(True) > row[owner] for row, owner in zip(rows, owners, strict=True)]
+    # Few joints are within reach of a hand (its own wrist, thumb and fingertip, and whatever it
+    # touches), so the near ones are walked one by one rather than reduced per body.
+    touching = [False] * len(owners)
+    row_length = bodies * per_body
+    for index in np.flatnonzero(near).tolist():
+        hand, joint = divmod(index, row_length)
+        if joint // per_body != owners[hand]:  # only the other bodies count
+            touching[hand] = True
+    return touching

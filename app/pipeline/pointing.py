@@ -370,19 +370,23 @@ class PointingDetector:
         """Both arms stretched out at shoulder height in parallel: pushing or pulling."""
         det = config.detection
         left, right = self.readings["left"], self.readings["right"]
+        # Pushing keeps both hands at shoulder height: the paper's band, whatever the criterion
+        # (a speed hand raised in front is not half of a push).
+        highest = det.tolerance_m + det.release_hysteresis_m
         for r in (left, right):
             if (
                 not r.present
-                or r.arm_direction is None
-                # Pushing keeps both hands at shoulder height: the paper's band, whatever the
-                # criterion (a speed hand raised in front is not half of a push).
-                or abs(r.dy) > det.tolerance_m + det.release_hysteresis_m
+                or abs(r.dy) > highest
                 or r.extension < det.min_extension
                 or r.reach < det.min_reach_m
             ):
                 return False
-        assert left.arm_direction is not None and right.arm_direction is not None
-        return angle_between_deg(left.arm_direction, right.arm_direction) < det.symmetric_angle_deg
+        # The floor directions last: while one arm points, the other usually hangs, and a
+        # hanging arm fails above without one.
+        left_direction, right_direction = left.arm_direction, right.arm_direction
+        if left_direction is None or right_direction is None:
+            return False
+        return angle_between_deg(left_direction, right_direction) < det.symmetric_angle_deg
 
     def _rose(self, side: Side, hold: ArmHold, reading: ArmReading, det: DetectionConfig) -> bool:
         """Judged once per hold: did the arm swing up straight into its pose?"""
