@@ -53,7 +53,13 @@ def bench(
 
 
 def run_benchmarks(keys: list[str], err: Console, minutes: float = 1.0) -> dict[str, Any]:
-    """Runs ``keys`` in order with a progress bar on ``err``; one line per finished benchmark."""
+    """Runs ``keys`` in order with a progress bar on ``err``; one line per finished benchmark.
+
+    The bar is redrawn between benchmarks only, never while one runs: a bar that refreshes
+    itself does so from a thread of its own, which takes the interpreter from the code being
+    timed (measured: the six-body recognizer passes 4–9 % slower, the one-body ones not
+    measurably).
+    """
     results: dict[str, Any] = {}
     columns = (
         TextColumn("[bold]bench[/bold] {task.description}"),
@@ -61,15 +67,16 @@ def run_benchmarks(keys: list[str], err: Console, minutes: float = 1.0) -> dict[
         TextColumn("{task.completed}/{task.total}"),
         TimeElapsedColumn(),
     )
-    with Progress(*columns, console=err, transient=True) as progress:
+    with Progress(*columns, console=err, transient=True, auto_refresh=False) as progress:
         task = progress.add_task(keys[0] if keys else "", total=len(keys))
         for key in keys:
-            progress.update(task, description=key)
+            progress.update(task, description=key, refresh=True)
             started = time.perf_counter()
             run = load(key)
             results[key] = run(minutes=minutes) if key == "soak" else run()
             progress.console.print(f"bench {key}: done in {time.perf_counter() - started:.1f} s")
             progress.advance(task)
+            progress.refresh()
     return results
 
 
