@@ -33,9 +33,9 @@ def test_no_thread_of_the_bench_runs_beside_a_timed_benchmark(
     before = {thread.name for thread in threading.enumerate()}
     err = io.StringIO()
     results = run_benchmarks(["probe", "probe"], Console(file=err, force_terminal=True))
-    assert len(_seen_during_run) == 2
-    assert all(seen == before for seen in _seen_during_run), _seen_during_run
-    assert results["probe"]["threads"] == len(before)
+    assert len(_seen_during_run) == 2 and results["probe"]["threads"] >= 1
+    # Threads other tests left may end meanwhile; none may have been started by the bench.
+    assert all(seen <= before for seen in _seen_during_run), (_seen_during_run, before)
     # The bar still shows progress, between benchmarks.
     shown = err.getvalue()
     assert "bench probe: done in" in shown
