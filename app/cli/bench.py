@@ -70,7 +70,10 @@ def run_benchmarks(keys: list[str], err: Console, minutes: float = 1.0) -> dict[
     with Progress(*columns, console=err, transient=True, auto_refresh=False) as progress:
         task = progress.add_task(keys[0] if keys else "", total=len(keys))
         for key in keys:
-            progress.update(task, description=key, refresh=True)
+            # The bar stands still while a benchmark runs: the soak, which takes minutes, says how
+            # many.
+            description = f"{key} (runs {minutes:g} min)" if key == "soak" else key
+            progress.update(task, description=description, refresh=True)
             started = time.perf_counter()
             run = load(key)
             results[key] = run(minutes=minutes) if key == "soak" else run()
