@@ -33,7 +33,9 @@ def test_no_thread_of_the_bench_runs_beside_a_timed_benchmark(
     before = {thread.name for thread in threading.enumerate()}
     err = io.StringIO()
     results = run_benchmarks(["probe", "probe"], Console(file=err, force_terminal=True))
-    assert len(_seen_during_run) == 2 and results["probe"]["threads"] >= 1
+    # Each benchmark ran once, and its own figures are what the run reports under its key.
+    assert len(_seen_during_run) == 2
+    assert results == {"probe": {"threads": len(_seen_during_run[-1])}}
     # Threads other tests left may end meanwhile; none may have been started by the bench.
     assert all(seen <= before for seen in _seen_during_run), (_seen_during_run, before)
     # The bar still shows progress, between benchmarks.
