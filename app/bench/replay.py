@@ -72,8 +72,10 @@ def replay_through_detect(path: Path) -> float:
     return time.perf_counter() - start
 
 
-#: In-process passes over the recording (see :data:`app.bench.recognizer.PASSES`).
-PASSES = 3
+#: In-process passes over the recording (see :data:`app.bench.recognizer.PASSES`). A pass takes
+#: about 2.5 s, and this shared machine has spells of 5 to 7 s in which everything runs 1.4 to
+#: 1.7 times slower: five passes span more than one such spell, so the fastest is seldom in one.
+PASSES = 5
 
 
 def bench_replay(seconds: float = 600.0, bodies: int = 1, passes: int = PASSES) -> dict[str, Any]:
