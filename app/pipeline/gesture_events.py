@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from app.pipeline.events import (
     PointingEnded,
     PointingGesture,
@@ -12,6 +14,7 @@ from app.pipeline.events import (
     RecognizerEvent,
 )
 from app.pipeline.gesture import Gesture, Transition
+from app.pipeline.map_frame import SensorPose, map_ray
 
 Event = RecognizerEvent
 
@@ -38,9 +41,19 @@ def gesture_view(gesture: Gesture, body_id: str | None = None) -> PointingGestur
     )
 
 
-def pointing_event(transition: Transition, body_id: str, t: float) -> Event:
+def pointing_event(
+    transition: Transition, body_id: str, t: float, pose: SensorPose | None = None
+) -> Event:
+    """The event of a transition; with the sensor's map ``pose``, also its ``sensor_id`` and
+    map-frame fields (:func:`app.pipeline.map_frame.map_ray` of its ray).
+
+    The map fields are made here, in the one construction of the event, rather than added to it
+    afterwards: a frame that emits an event is a one-body recognizer's slowest, and a second
+    construction of a frozen event with twenty fields was a third of its extra cost.
+    """
     g = transition.gesture
-    fields = {
+    ray = gesture_ray(g)
+    fields: dict[str, Any] = {
         "t": t,
         "body_id": body_id,
         "arm": g.arm,
@@ -50,8 +63,11 @@ def pointing_event(transition: Transition, body_id: str, t: float) -> Event:
         "speed": g.speed,
         "detection_s": g.detection_s,
         "elevation_deg": g.elevation_deg,
-        "ray": gesture_ray(g),
+        "ray": ray,
     }
+    if pose is not None:
+        fields["sensor_id"] = pose.sensor_id
+        fields.update(map_ray(pose, ray.origin, ray.direction) or {})
     if transition.kind == "ended":
         return PointingEnded(**fields, reason=transition.reason, duration_s=t - g.started_t)
     kind = PointingStarted if transition.kind == "started" else PointingUpdated

@@ -168,17 +168,20 @@ class Recognizer:
         if self._operator is not None:
             transition = transitions.get(self._operator)
             if transition is not None:
-                events.append(pointing_event(transition, self._operator, t))
+                # The usual event: the operator's own, made with its map fields in one go.
+                if events:
+                    events = self._with_map_fields(events)
+                events.append(pointing_event(transition, self._operator, t, self._map_pose()))
+                return events
         else:
             self._elect(t, frame, events)
         if events:
             events = self._with_map_fields(events)
         return events
 
-    def _with_map_fields(self, events: list[Event]) -> list[Event]:
-        """``sensor_id`` and the map-frame ray, heading and floor hit (app.pipeline.map_frame)."""
-        config = self._config
-        sensor = config.sensor
+    def _map_pose(self) -> SensorPose:
+        """The sensor's pose in the map, for the events' map fields (made again on a change)."""
+        sensor = self._config.sensor
         # The map pose takes the tilt the skeletons are levelled by (the running estimate when
         # sensor.level is auto), so a tilted sensor whose config says level still maps right.
         pitch_deg, roll_deg = self._leveler.angles() or (sensor.pitch_deg, sensor.roll_deg)
@@ -188,12 +191,17 @@ class Recognizer:
                 sensor.id, sensor.position_m, sensor.yaw_deg, pitch_deg, roll_deg
             )
             self._pose = (key, pose)
-        pose = self._pose[1]
+        return self._pose[1]
+
+    def _with_map_fields(self, events: list[Event]) -> list[Event]:
+        """``sensor_id`` and the map-frame ray, heading and floor hit (app.pipeline.map_frame)."""
+        pose = self._map_pose()
+        ray_method = self._config.detection.ray_method
         out: list[Event] = []
         for event in events:
             track = self._tracks.get(str(getattr(event, "body_id", None)))
             joints = track.joints if track is not None else None
-            fields = map_fields(event, pose, joints, config.detection.ray_method)
+            fields = map_fields(event, pose, joints, ray_method)
             out.append(dataclasses.replace(event, **fields))
         return out
 
