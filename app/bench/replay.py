@@ -73,8 +73,8 @@ def replay_through_detect(path: Path) -> float:
 
 
 #: In-process passes over the recording (see :data:`app.bench.recognizer.PASSES`). A pass takes
-#: about 2.5 s, and this shared machine has spells of 5 to 7 s in which everything runs 1.4 to
-#: 1.7 times slower: five passes span more than one such spell, so the fastest is seldom in one.
+#: about 2.5 s, and a shared machine has spells of 2 to 7 s in which everything runs 1.3 to 1.6
+#: times slower: five passes outlast such a spell, so the fastest is seldom in one.
 PASSES = 5
 
 
