@@ -48,8 +48,8 @@ def pointing_event(
     map-frame fields (:func:`app.pipeline.map_frame.map_ray` of its ray).
 
     The map fields are made here, in the one construction of the event, rather than added to it
-    afterwards: a frame that emits an event is a one-body recognizer's slowest, and a second
-    construction of a frozen event with twenty fields was a third of its extra cost.
+    afterwards: a frame that emits an event is a one-body recognizer's slowest, and building the
+    frozen event a second time (``dataclasses.replace``) was a quarter of the cost of making it.
     """
     g = transition.gesture
     ray = gesture_ray(g)
