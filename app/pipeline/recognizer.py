@@ -165,18 +165,19 @@ class Recognizer:
         if len(seen) < len(self._tracks):  # some body is out of view
             self._expire(t, seen, events)
         self._bound_tracks(t, seen, events)
+        # The usual event, the operator's own, is made with its map fields in one go; the rarer
+        # ones (bodies lost, an operator elected) get theirs added below.
+        own: Event | None = None
         if self._operator is not None:
             transition = transitions.get(self._operator)
             if transition is not None:
-                # The usual event: the operator's own, made with its map fields in one go.
-                if events:
-                    events = self._with_map_fields(events)
-                events.append(pointing_event(transition, self._operator, t, self._map_pose()))
-                return events
+                own = pointing_event(transition, self._operator, t, self._map_pose())
         else:
             self._elect(t, frame, events)
         if events:
             events = self._with_map_fields(events)
+        if own is not None:
+            events.append(own)
         return events
 
     def _map_pose(self) -> SensorPose:
