@@ -79,9 +79,29 @@ def load_commands(module_name: str) -> dict[str, click.Command]:
             pretty_exceptions_short=True,
             rich_markup_mode=sub.rich_markup_mode,
         )
+        _reflow_all(command)
         return {info.name or command.name or "": command}
     group = typer.main.get_group(sub)
+    _reflow_all(group)
     return dict(group.commands)
+
+
+def _reflow_all(command: click.Command) -> None:
+    command.help = reflowed(command.help)
+    for sub_command in getattr(command, "commands", {}).values():
+        _reflow_all(sub_command)
+
+
+def reflowed(help_text: str | None) -> str | None:
+    """A docstring as help: each paragraph on one line, and ``code`` marks as plain text.
+
+    Docstrings are wrapped at the source's line length, and typer's rich help keeps single line
+    breaks, so a paragraph printed as written breaks mid-sentence in a terminal of any width.
+    """
+    if help_text is None:
+        return None
+    paragraphs = (" ".join(p.split()) for p in help_text.strip().split("\n\n"))
+    return "\n\n".join(p.replace("``", "") for p in paragraphs)
 
 
 class LazyCommandGroup(TyperGroup):

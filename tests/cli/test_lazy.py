@@ -77,3 +77,31 @@ def test_every_registered_command_is_listed() -> None:
     for module in {module for module, _ in COMMANDS.values()}:
         registered |= set(load_commands(module))
     assert registered == set(COMMANDS)
+
+
+def _all_commands(command: object) -> list[object]:
+    subs = getattr(command, "commands", {})
+    return [command, *(c for sub in subs.values() for c in _all_commands(sub))]
+
+
+@pytest.mark.parametrize("module", sorted({module for module, _ in COMMANDS.values()}))
+def test_command_help_is_one_line_per_paragraph_without_code_marks(module: str) -> None:
+    # typer's rich help keeps a docstring's single line breaks: as written, a paragraph would
+    # break mid-sentence wherever the source wrapped it.
+    for command in (c for top in load_commands(module).values() for c in _all_commands(top)):
+        text = getattr(command, "help", None) or ""
+        assert "``" not in text, command
+        assert all("\n" not in p for p in text.split("\n\n")), command
+
+
+def test_bench_help_flows_at_the_terminals_width() -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "app", "bench", "--help"],
+        capture_output=True,
+        text=True,
+        cwd=REPO_ROOT,
+        env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"},
+        check=True,
+    ).stdout
+    # One wide line holds the whole second paragraph of the docstring.
+    assert "to stdout. Targets that compare two figures use figures of this one run" in out
