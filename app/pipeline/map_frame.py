@@ -4,7 +4,7 @@ Every sensor sees people in its own camera space (Kinect v2: X to the sensor's l
 along its view). With several sensors and robots, directions only compare in one frame: the
 map, ROS's REP-103 ``map`` convention (metres, x east, y north, z up, the floor at z = 0). A
 :class:`SensorPose` (position plus yaw, pitch and roll, from ``SensorConfig``) turns camera
-points into map points; :func:`map_fields` adds the map-frame view of a pointing event.
+points into map points; :func:`map_ray` gives a pointing event's ray in map terms.
 
 The hub fuses sensors in the *level frame*: the map expressed in the camera's axes as the
 paper's sensor would see it from the default pose (X east, Y up, Z south, 0.9 m above the map's
@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from app.config import SensorConfig
-from app.pipeline.events import Ray, WireModel
+from app.pipeline.events import Ray
 
 #: Camera axes of the paper's pose in the map: X (left) is east, Y (up) is up, Z (view) south.
 CAMERA_TO_MAP_BASE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -155,61 +155,4 @@ def map_ray(
     if floor_len > 1e-9:
         fields["map_direction"] = (round(md[0] / floor_len, 5), round(md[1] / floor_len, 5))
         fields["map_heading_deg"] = round(map_heading_deg(md[0], md[1]), 3)
-    return fields
-
-
-#: The joints the ray starts at, per ``detection.ray_method`` and arm.
-RAY_START = {
-    "shoulder-hand": {"left": 4, "right": 8},
-    "elbow-hand": {"left": 5, "right": 9},
-    "head-hand": {"left": 3, "right": 3},
-}
-HAND = {"left": 7, "right": 11}
-
-
-def ray_from_joints(
-    joints: np.ndarray, arm: str, ray_method: str
-) -> tuple[list[float], list[float]] | None:
-    """The camera-space pointing ray (origin, unit direction) of a body's arm, or None."""
-    start = RAY_START.get(ray_method, RAY_START["shoulder-hand"]).get(arm)
-    if start is None:
-        return None
-    a, b = joints[start], joints[HAND[arm]]
-    d = b - a
-    n = float(np.linalg.norm(d))
-    if not math.isfinite(n) or n < 1e-9:
-        return None
-    return a.tolist(), (d / n).tolist()
-
-
-def map_fields(
-    event: Any, pose: SensorPose, joints: np.ndarray | None, ray_method: str
-) -> dict[str, Any]:
-    """The map-frame fields of one event (a typed event, or its JSON as a plain dict):
-    ``sensor_id`` always, the ray for pointing events.
-
-    A ``ray`` the recognizer put in the event (camera space) is used as is; otherwise the ray
-    is rebuilt from the body's joints (the same ones the recognizer judged).
-    """
-    fields: dict[str, Any] = {"sensor_id": pose.sensor_id}
-    typed = isinstance(event, WireModel)
-    kind = getattr(event, "type", "") if typed else event.get("type", "")
-    if not str(kind).startswith("pointing_"):
-        return fields
-    ray = getattr(event, "ray", None) if typed else event.get("ray")
-    arm = getattr(event, "arm", None) if typed else event.get("arm")
-    if isinstance(ray, Ray):
-        origin, direction = ray.origin, ray.direction
-    elif isinstance(ray, dict) and "origin" in ray and "direction" in ray:
-        origin, direction = ray["origin"], ray["direction"]
-    elif joints is not None and arm in HAND:
-        found = ray_from_joints(joints, str(arm), ray_method)
-        if found is None:
-            return fields
-        origin, direction = found
-    else:
-        return fields
-    extra = map_ray(pose, origin, direction)
-    if extra is not None:
-        fields.update(extra)
     return fields

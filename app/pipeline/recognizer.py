@@ -26,8 +26,6 @@ gives the same events.
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from app.config import PointbotConfig
@@ -39,7 +37,7 @@ from app.pipeline.events import (
 )
 from app.pipeline.gesture_events import gesture_view, pointing_event
 from app.pipeline.leveling import Leveler, TiltEstimator, spines_of
-from app.pipeline.map_frame import SensorPose, map_fields
+from app.pipeline.map_frame import SensorPose
 from app.pipeline.one_euro import OneEuroFilter, filter_together
 from app.pipeline.plausibility import count_tracked, implausibilities, implausibility
 from app.pipeline.pointing import Side, Transition
@@ -117,7 +115,7 @@ class Recognizer:
         for track in self._tracks.values():
             ended = track.detector.end("end_of_stream")
             if ended is not None and track.id == self._operator:
-                events.append(pointing_event(ended, track.id, end_t))
+                events.append(pointing_event(ended, track.id, end_t, self._map_pose()))
         return events
 
     def process(self, frame: Frame) -> list[Event]:
@@ -165,23 +163,20 @@ class Recognizer:
         if len(seen) < len(self._tracks):  # some body is out of view
             self._expire(t, seen, events)
         self._bound_tracks(t, seen, events)
-        # The usual event, the operator's own, is made with its map fields in one go; the rarer
-        # ones (bodies lost, an operator elected) get theirs added below.
-        own: Event | None = None
         if self._operator is not None:
             transition = transitions.get(self._operator)
             if transition is not None:
-                own = pointing_event(transition, self._operator, t, self._map_pose())
+                events.append(pointing_event(transition, self._operator, t, self._map_pose()))
         else:
             self._elect(t, frame, events)
-        if events:
-            events = self._with_map_fields(events)
-        if own is not None:
-            events.append(own)
         return events
 
     def _map_pose(self) -> SensorPose:
-        """The sensor's pose in the map, for the events' map fields (made again on a change)."""
+        """The sensor's pose in the map, for the events' ``sensor_id`` and map fields.
+
+        Every event is made with them in its one construction (app.pipeline.gesture_events).
+        The pose is made again only when the config or the tilt estimate changes it.
+        """
         sensor = self._config.sensor
         # The map pose takes the tilt the skeletons are levelled by (the running estimate when
         # sensor.level is auto), so a tilted sensor whose config says level still maps right.
@@ -193,18 +188,6 @@ class Recognizer:
             )
             self._pose = (key, pose)
         return self._pose[1]
-
-    def _with_map_fields(self, events: list[Event]) -> list[Event]:
-        """``sensor_id`` and the map-frame ray, heading and floor hit (app.pipeline.map_frame)."""
-        pose = self._map_pose()
-        ray_method = self._config.detection.ray_method
-        out: list[Event] = []
-        for event in events:
-            track = self._tracks.get(str(getattr(event, "body_id", None)))
-            joints = track.joints if track is not None else None
-            fields = map_fields(event, pose, joints, ray_method)
-            out.append(dataclasses.replace(event, **fields))
-        return out
 
     def state(self) -> RecognizerState:
         """A snapshot for views; computed on demand, so it costs nothing when nobody looks."""
@@ -318,14 +301,19 @@ class Recognizer:
                 track.lost_reported = True
                 ended = track.detector.end("body_lost")
                 if is_operator:
+                    pose = self._map_pose()
                     if ended is not None:
-                        events.append(pointing_event(ended, track.id, t))
-                    events.append(TrackingLost(t=t, body_id=track.id, reason="body_lost"))
+                        events.append(pointing_event(ended, track.id, t, pose))
+                    events.append(
+                        TrackingLost(
+                            t=t, body_id=track.id, reason="body_lost", sensor_id=pose.sensor_id
+                        )
+                    )
             if unseen > max(timeout, grace):
                 del self._tracks[track.id]
                 if is_operator:
                     self._operator = None
-                    events.append(OperatorChanged(t=t, body_id=None, previous=track.id))
+                    events.append(self._operator_changed(t, None, track.id))
 
     def source_stalled(self, reason: str = "source_stalled") -> list[Event]:
         """The dead-man rule: the source went silent, so no gesture may outlive it.
@@ -337,15 +325,18 @@ class Recognizer:
         """
         t = self._t if self._t is not None else 0.0
         events: list[Event] = []
+        pose = self._map_pose()
         operator = self._tracks.get(self._operator) if self._operator else None
         if operator is not None:
             ended = operator.detector.end(reason)
             if ended is not None:
-                events.append(pointing_event(ended, operator.id, t))
+                events.append(pointing_event(ended, operator.id, t, pose))
             if not operator.lost_reported:
-                events.append(TrackingLost(t=t, body_id=operator.id, reason=reason))
+                events.append(
+                    TrackingLost(t=t, body_id=operator.id, reason=reason, sensor_id=pose.sensor_id)
+                )
         if self._operator is not None:
-            events.append(OperatorChanged(t=t, body_id=None, previous=self._operator))
+            events.append(self._operator_changed(t, None, self._operator))
         self._tracks.clear()
         self._operator = None
         return events
@@ -369,7 +360,7 @@ class Recognizer:
             del self._tracks[track.id]
             if track.id == self._operator:
                 self._operator = None
-                events.append(OperatorChanged(t=t, body_id=None, previous=track.id))
+                events.append(self._operator_changed(t, None, track.id))
 
     def _elect(self, t: float, frame: Frame, events: list[Event]) -> None:
         """Without an operator, the first body in the frame with a live valid gesture takes over."""
@@ -381,9 +372,14 @@ class Recognizer:
             if gesture is None or track.rejected is not None:
                 continue
             previous, self._operator = self._operator, body.id
-            events.append(OperatorChanged(t=t, body_id=body.id, previous=previous))
-            events.append(pointing_event(Transition("started", gesture), body.id, t))
+            events.append(self._operator_changed(t, body.id, previous))
+            started = Transition("started", gesture)
+            events.append(pointing_event(started, body.id, t, self._map_pose()))
             return
+
+    def _operator_changed(self, t: float, body_id: str | None, previous: str | None) -> Event:
+        sensor_id = self._map_pose().sensor_id
+        return OperatorChanged(t=t, body_id=body_id, previous=previous, sensor_id=sensor_id)
 
 
 __all__ = [

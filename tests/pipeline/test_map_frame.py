@@ -72,3 +72,24 @@ def test_events_hit_the_pointed_floor_point_from_any_pose(sensor: dict) -> None:
     assert event.map_floor_hit[:2] == pytest.approx(target, abs=0.02)
     bearing = math.degrees(math.atan2(target[0] - stand[0], target[1] - stand[1]))
     assert heading_difference_deg(event.map_heading_deg or 0.0, bearing) < 1.5
+
+
+@pytest.mark.parametrize("end", ["finish", "source_stalled"])
+def test_a_gesture_ended_from_outside_the_stream_keeps_its_map_fields(end: str) -> None:
+    # The end of a file and a silent source end the gesture outside process(); its last event
+    # must still say which sensor saw it and where on the floor it pointed.
+    sensor = {"id": "tilted", "position_m": [4.0, 0.5, 1.6], "yaw_deg": -40.0, "pitch_deg": 15.0}
+    config = PointbotConfig().patched({"sensor": sensor})
+    target, stand = (8.0, 0.5), (2.0, -2.5)
+    person = SitePerson("p", *stand, facing_deg=60.0, target=aim_after(0.5, target))
+    frames = site_recordings([SensorPose.from_config(config.sensor)], [person], 2.5)
+    recognizer = Recognizer(config)
+    for frame in frames["tilted"]:
+        recognizer.process(frame)
+    events = recognizer.finish() if end == "finish" else recognizer.source_stalled()
+    expected = ["pointing_ended"] if end == "finish" else ["pointing_ended", "tracking_lost"]
+    assert [e.type for e in events][: len(expected)] == expected
+    assert all(e.sensor_id == "tilted" for e in events)
+    ended = events[0]
+    assert ended.map_floor_hit is not None
+    assert ended.map_floor_hit[:2] == pytest.approx(target, abs=0.02)
