@@ -41,11 +41,9 @@ def gesture_view(gesture: Gesture, body_id: str | None = None) -> PointingGestur
     )
 
 
-def pointing_event(
-    transition: Transition, body_id: str, t: float, pose: SensorPose | None = None
-) -> Event:
-    """The event of a transition; with the sensor's map ``pose``, also its ``sensor_id`` and
-    map-frame fields (:func:`app.pipeline.map_frame.map_ray` of its ray).
+def pointing_event(transition: Transition, body_id: str, t: float, pose: SensorPose) -> Event:
+    """The event of a transition, with the ``sensor_id`` and map-frame fields of the sensor's
+    map ``pose`` (:func:`app.pipeline.map_frame.map_ray` of its ray).
 
     The map fields are made here, in the one construction of the event, rather than added to it
     afterwards: a frame that emits an event is a one-body recognizer's slowest, and building the
@@ -64,10 +62,9 @@ def pointing_event(
         "detection_s": g.detection_s,
         "elevation_deg": g.elevation_deg,
         "ray": ray,
+        "sensor_id": pose.sensor_id,
     }
-    if pose is not None:
-        fields["sensor_id"] = pose.sensor_id
-        fields.update(map_ray(pose, ray.origin, ray.direction) or {})
+    fields.update(map_ray(pose, ray.origin, ray.direction) or {})
     if transition.kind == "ended":
         return PointingEnded(**fields, reason=transition.reason, duration_s=t - g.started_t)
     kind = PointingStarted if transition.kind == "started" else PointingUpdated
