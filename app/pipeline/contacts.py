@@ -28,16 +28,17 @@ def hands_touching(
     # several times slower broadcasting over a trailing axis of three.
     coords = stacked.reshape(-1, 3).T.copy()  # (3, N*J)
     points = coords.take([o * per_body + h for o, h in zip(owners, hands, strict=True)], axis=1)
-    offsets = coords[:, None, :] - points[:, :, None]  # (3, M, N*J)
-    squares = offsets * offsets
+    squares = coords[:, None, :] - points[:, :, None]  # (3, M, N*J) offsets, squared in place
+    squares *= squares
     # x² + y² + z², added in this order; a NaN distance compares False, so a missing joint is
     # never within reach.
     near = (squares[0] + squares[1] + squares[2]) < distance_m * distance_m  # (M, N*J)
     # Few joints are within reach of a hand (its own wrist, thumb and fingertip, and whatever it
-    # touches), so the near ones are walked one by one rather than reduced per body.
+    # touches), so the near ones are walked one by one rather than reduced per body. The array
+    # methods rather than np.flatnonzero: its Python wrapper costs as much as the search.
     touching = [False] * len(owners)
     row_length = bodies * per_body
-    for index in np.flatnonzero(near).tolist():
+    for index in near.ravel().nonzero()[0].tolist():
         hand, joint = divmod(index, row_length)
         if joint // per_body != owners[hand]:  # only the other bodies count
             touching[hand] = True

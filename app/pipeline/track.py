@@ -75,6 +75,7 @@ def touching_hands(
     # candidate hands and whether every track is a plausible person (the usual case).
     owners: list[int] = []
     sides: list[Side] = []
+    hands: list[int] = []
     everyone = True
     for i, tr in enumerate(tracks):
         if tr.rejected is not None or tr.joints is None:
@@ -83,6 +84,7 @@ def touching_hands(
             for side in tr.detector.startable:
                 owners.append(i)
                 sides.append(side)
+                hands.append(_HAND[side])
     if not owners:
         return {}
     people: Sequence[BodyTrack] = tracks
@@ -95,7 +97,7 @@ def touching_hands(
         joints = [tr.joints for tr in people if tr.joints is not None]
     if len(people) < 2:
         return {}
-    hits = hands_touching(joints, owners, [_HAND[side] for side in sides], det.contact_distance_m)
+    hits = hands_touching(joints, owners, hands, det.contact_distance_m)
     contacts: dict[str, frozenset[Side]] = {}
     for owner, side, hit in zip(owners, sides, hits, strict=True):
         if hit:
