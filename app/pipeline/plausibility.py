@@ -92,17 +92,18 @@ def implausibilities(
     # Coordinate-major (3, B, J), so that the sums below add whole planes; take() costs a
     # third of a fancy index.
     by_coordinate = joints.transpose(2, 0, 1)
-    offsets = by_coordinate.take(_BONE_FROM, axis=2) - by_coordinate.take(_BONE_TO, axis=2)
-    squares = offsets * offsets  # (3, B, 5)
+    # (3, B, 5) bone offsets, squared in place
+    squares = by_coordinate.take(_BONE_FROM, axis=2) - by_coordinate.take(_BONE_TO, axis=2)
+    squares *= squares
     # x² + y² + z² in the order numpy's sum over three elements adds them, minus its set-up.
     squared = (squares[0] + squares[1] + squares[2]).tolist()  # NaN: absent
-    counts = [body_states.count(TRACKED) for body_states in states]
     t_low, t_high, b_low, b_high = _clear_bands(
         config.min_torso_m, config.max_torso_m, config.min_arm_bone_m, config.max_arm_bone_m
     )
     need = config.min_tracked_joints
     verdicts: list[str | None] = []
-    for (torso, b1, b2, b3, b4), count, body_rows in zip(squared, counts, rows, strict=True):
+    for (torso, b1, b2, b3, b4), body_states, body_rows in zip(squared, states, rows, strict=True):
+        count = body_states.count(TRACKED)
         # A NaN length (a missing joint) passes, as in implausibility: v != v.
         clear = (
             count >= need
