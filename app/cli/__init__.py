@@ -97,10 +97,13 @@ def reflowed(help_text: str | None) -> str | None:
 
     Docstrings are wrapped at the source's line length, and typer's rich help keeps single line
     breaks, so a paragraph printed as written breaks mid-sentence in a terminal of any width.
+    A paragraph that starts with click's no-rewrap mark (``\\b``) keeps its lines.
     """
     if help_text is None:
         return None
-    paragraphs = (" ".join(p.split()) for p in help_text.strip().split("\n\n"))
+    paragraphs = (
+        p if p.startswith("\b") else " ".join(p.split()) for p in help_text.strip().split("\n\n")
+    )
     return "\n\n".join(p.replace("``", "") for p in paragraphs)
 
 

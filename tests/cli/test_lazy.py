@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from app.cli import COMMANDS, load_commands
+from app.cli import COMMANDS, load_commands, reflowed
 from tests.conftest import REPO_ROOT
 
 _PROBE = """
@@ -91,7 +91,13 @@ def test_command_help_is_one_line_per_paragraph_without_code_marks(module: str) 
     for command in (c for top in load_commands(module).values() for c in _all_commands(top)):
         text = getattr(command, "help", None) or ""
         assert "``" not in text, command
-        assert all("\n" not in p for p in text.split("\n\n")), command
+        paragraphs = [p for p in text.split("\n\n") if not p.startswith("\b")]
+        assert all("\n" not in p for p in paragraphs), command
+
+
+def test_reflowing_keeps_the_lines_of_a_no_rewrap_paragraph() -> None:
+    doc = "Runs it\n  twice.\n\n\b\nline one\nline two\n\nSee ``--out``\nfor the file."
+    assert reflowed(doc) == "Runs it twice.\n\n\b\nline one\nline two\n\nSee --out for the file."
 
 
 def test_bench_help_flows_at_the_terminals_width() -> None:
