@@ -301,14 +301,9 @@ class Recognizer:
                 track.lost_reported = True
                 ended = track.detector.end("body_lost")
                 if is_operator:
-                    pose = self._map_pose()
                     if ended is not None:
-                        events.append(pointing_event(ended, track.id, t, pose))
-                    events.append(
-                        TrackingLost(
-                            t=t, body_id=track.id, reason="body_lost", sensor_id=pose.sensor_id
-                        )
-                    )
+                        events.append(pointing_event(ended, track.id, t, self._map_pose()))
+                    events.append(self._tracking_lost(t, track.id, "body_lost"))
             if unseen > max(timeout, grace):
                 del self._tracks[track.id]
                 if is_operator:
@@ -325,16 +320,13 @@ class Recognizer:
         """
         t = self._t if self._t is not None else 0.0
         events: list[Event] = []
-        pose = self._map_pose()
         operator = self._tracks.get(self._operator) if self._operator else None
         if operator is not None:
             ended = operator.detector.end(reason)
             if ended is not None:
-                events.append(pointing_event(ended, operator.id, t, pose))
+                events.append(pointing_event(ended, operator.id, t, self._map_pose()))
             if not operator.lost_reported:
-                events.append(
-                    TrackingLost(t=t, body_id=operator.id, reason=reason, sensor_id=pose.sensor_id)
-                )
+                events.append(self._tracking_lost(t, operator.id, reason))
         if self._operator is not None:
             events.append(self._operator_changed(t, None, self._operator))
         self._tracks.clear()
@@ -380,6 +372,10 @@ class Recognizer:
     def _operator_changed(self, t: float, body_id: str | None, previous: str | None) -> Event:
         sensor_id = self._map_pose().sensor_id
         return OperatorChanged(t=t, body_id=body_id, previous=previous, sensor_id=sensor_id)
+
+    def _tracking_lost(self, t: float, body_id: str, reason: str) -> Event:
+        sensor_id = self._map_pose().sensor_id
+        return TrackingLost(t=t, body_id=body_id, reason=reason, sensor_id=sensor_id)
 
 
 __all__ = [
